@@ -1,0 +1,207 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Generic convex backends: libccd (GJK+EPA, MPR) and FCL (libccd and independent solvers).
+#include <ccd/ccd.h>
+#include <ccd/vec3.h>
+
+#include <cmath>
+#include <fcl/geometry/shape/convex.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/geometry/shape/triangle_p.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <memory>
+#include <unordered_map>
+
+#include "contact/convex_body.hpp"
+
+static_assert(sizeof(ccd_real_t) == sizeof(double), "libccd must be the double-precision build");
+
+namespace interlock::detail {
+
+ConvexBody::operator ShapeRef() const {
+  switch (kind) {
+    case ShapeKind::Sphere: return ShapeRef(*static_cast<const Sphere*>(shape));
+    case ShapeKind::Polyhedron: return ShapeRef(*static_cast<const ConvexPolyhedron*>(shape));
+    default: return ShapeRef(*static_cast<const Triangle*>(shape));
+  }
+}
+
+namespace {
+
+// libccd object: the body seen in a local frame x_L = (x_W - origin) * inv_scale.
+struct CcdObj {
+  const ConvexBody* body;
+  Vec3 origin;
+  double inv_scale;
+  const Vec3* warm;  // first search direction (A->B normal of the previous step), or null
+};
+
+void ccdSupport(const void* obj, const ccd_vec3_t* dir, ccd_vec3_t* out) {
+  const auto* o = static_cast<const CcdObj*>(obj);
+  const Vec3 d(dir->v[0], dir->v[1], dir->v[2]);
+  const Vec3 x = o->body->support(d, o->origin) * o->inv_scale;
+  ccdVec3Set(out, x.x(), x.y(), x.z());
+}
+
+void ccdCenter(const void* obj, ccd_vec3_t* out) {
+  const auto* o = static_cast<const CcdObj*>(obj);
+  Vec3 c = o->body->p;
+  if (o->body->kind == ShapeKind::Triangle) {
+    const auto* t = static_cast<const Triangle*>(o->body->shape);
+    c = o->body->R * ((t->v[0] + t->v[1] + t->v[2]) / 3.0) + o->body->p;
+  }
+  c = (c - o->origin) * o->inv_scale;
+  ccdVec3Set(out, c.x(), c.y(), c.z());
+}
+
+// libccd's GJK looks for the origin in A - B; its first direction is the one it searches along.
+void ccdFirstDir(const void* obj1, const void* obj2, ccd_vec3_t* dir) {
+  const auto* o = static_cast<const CcdObj*>(obj1);
+  if (o->warm && o->warm->squaredNorm() > 0)
+    ccdVec3Set(dir, -o->warm->x(), -o->warm->y(), -o->warm->z());
+  else
+    ccdVec3Set(dir, 1, 0, 0);
+}
+
+Status ccdQuery(const ConvexBody& A, const ConvexBody& B, const NarrowphaseOptions& opt,
+                Contact& c, bool& hit) {
+  const bool raw = opt.backend == Backend::CcdGjkEpaRaw;
+  const double L = raw ? 1.0 : A.boundingRadius();
+  const Vec3 origin = raw ? Vec3::Zero() : A.p;
+  CcdObj oa{&A, origin, 1.0 / L, opt.warm_dir}, ob{&B, origin, 1.0 / L, nullptr};
+  ccd_t ccd;
+  CCD_INIT(&ccd);
+  ccd.support1 = ccdSupport;
+  ccd.support2 = ccdSupport;
+  ccd.center1 = ccdCenter;
+  ccd.center2 = ccdCenter;
+  ccd.first_dir = ccdFirstDir;
+  ccd.max_iterations = 500;
+  if (!raw) {
+    ccd.epa_tolerance = opt.rel_tol;
+    ccd.mpr_tolerance = opt.rel_tol;
+    ccd.dist_tolerance = opt.rel_tol;
+  }
+  ccd_real_t depth = 0;
+  ccd_vec3_t dir, pos;
+  int r;
+  if (opt.backend == Backend::CcdMpr)
+    r = ccdMPRPenetration(&oa, &ob, &ccd, &depth, &dir, &pos);
+  else
+    r = ccdGJKPenetration(&oa, &ob, &ccd, &depth, &dir, &pos);
+  if (r == -2) return Status::Exception;  // libccd: memory allocation failure
+  if (r != 0) {
+    hit = false;
+    return Status::Ok;
+  }
+  // libccd: translating obj2 by depth * dir separates the pair, i.e. dir points A -> B.
+  Vec3 n(dir.v[0], dir.v[1], dir.v[2]);
+  const Vec3 p(pos.v[0], pos.v[1], pos.v[2]);
+  if (!std::isfinite(depth) || !n.allFinite() || !p.allFinite()) return Status::NotFinite;
+  const double nn = n.norm();
+  if (!(nn > 0)) {
+    // Exact touching at the origin of the Minkowski difference: EPA has no direction.
+    if (depth > opt.rel_tol) return Status::NoConvergence;
+    n = (B.p - A.p).normalized();
+    if (!n.allFinite()) n = Vec3::UnitZ();
+  } else {
+    n /= nn;
+  }
+  hit = true;
+  c.normal = n;
+  c.depth_m = std::max(0.0, static_cast<double>(depth)) * L;
+  c.point_m = p * L + origin;
+  if (opt.warm_dir) *opt.warm_dir = n;
+  return Status::Ok;
+}
+
+// FCL geometry cache per thread. Polyhedra are cached in their body frame (metres); the entry
+// is checked against the shape's vertex data so that a reused address is never served stale.
+struct FclEntry {
+  std::shared_ptr<fcl::Convexd> geom;
+  size_t nv;
+  Vec3 v0;
+};
+std::shared_ptr<fcl::CollisionGeometryd> fclGeometry(const ConvexBody& b) {
+  thread_local std::unordered_map<const void*, FclEntry> cache;
+  switch (b.kind) {
+    case ShapeKind::Sphere:
+      return std::make_shared<fcl::Sphered>(static_cast<const Sphere*>(b.shape)->radius_m);
+    case ShapeKind::Triangle: {
+      const auto* t = static_cast<const Triangle*>(b.shape);
+      return std::make_shared<fcl::TrianglePd>(t->v[0], t->v[1], t->v[2]);
+    }
+    default: {
+      const auto* P = static_cast<const ConvexPolyhedron*>(b.shape);
+      auto it = cache.find(b.shape);
+      if (it != cache.end() && it->second.nv == P->vertices().size() &&
+          it->second.v0 == P->vertices()[0])
+        return it->second.geom;
+      auto verts = std::make_shared<std::vector<fcl::Vector3d>>(P->vertices().begin(),
+                                                                 P->vertices().end());
+      auto faces = std::make_shared<std::vector<int>>();
+      for (int f = 0; f < P->numFaces(); ++f) {
+        const auto fv = P->faceVertices(f);
+        faces->push_back(static_cast<int>(fv.size()));
+        faces->insert(faces->end(), fv.begin(), fv.end());
+      }
+      auto g = std::make_shared<fcl::Convexd>(verts, P->numFaces(), faces);
+      cache[b.shape] = {g, P->vertices().size(), P->vertices()[0]};
+      return g;
+    }
+  }
+}
+
+Status fclQuery(const ConvexBody& A, const ConvexBody& B, const NarrowphaseOptions& opt,
+                Contact& c, bool& hit) {
+  try {
+    const Vec3 origin = A.p;
+    fcl::Transform3d Ta = fcl::Transform3d::Identity(), Tb = fcl::Transform3d::Identity();
+    Ta.linear() = A.R;
+    Tb.linear() = B.R;
+    Tb.translation() = B.p - origin;
+    fcl::CollisionObjectd oa(fclGeometry(A), Ta), ob(fclGeometry(B), Tb);
+    fcl::CollisionRequestd req(1, true);
+    req.gjk_solver_type = opt.backend == Backend::FclIndep ? fcl::GST_INDEP : fcl::GST_LIBCCD;
+    req.gjk_tolerance = opt.rel_tol * A.boundingRadius();
+    if (opt.warm_dir && opt.warm_dir->squaredNorm() > 0) {
+      req.enable_cached_gjk_guess = true;
+      req.cached_gjk_guess = -*opt.warm_dir;
+    }
+    fcl::CollisionResultd res;
+    fcl::collide(&oa, &ob, req, res);
+    if (!res.isCollision()) {
+      hit = false;
+      return Status::Ok;
+    }
+    const auto& k = res.getContact(0);
+    if (!std::isfinite(k.penetration_depth) || !k.normal.allFinite() || !k.pos.allFinite())
+      return Status::NotFinite;
+    hit = true;
+    c.normal = k.normal.normalized();  // FCL >= 0.6: from o1 to o2
+    c.depth_m = std::max(0.0, k.penetration_depth);
+    c.point_m = k.pos + origin;
+    if (opt.warm_dir) *opt.warm_dir = c.normal;
+    return Status::Ok;
+  } catch (const std::exception&) {
+    return Status::Exception;
+  }
+}
+
+}  // namespace
+
+Status genericConvex(const ConvexBody& A, const ConvexBody& B, const NarrowphaseOptions& opt,
+                     Contact& c, bool& hit) {
+  hit = false;
+  switch (opt.backend) {
+    case Backend::CcdGjkEpa:
+    case Backend::CcdMpr:
+    case Backend::CcdGjkEpaRaw: return ccdQuery(A, B, opt, c, hit);
+    case Backend::FclLibccd:
+    case Backend::FclIndep: return fclQuery(A, B, opt, c, hit);
+    case Backend::Sat: return satConvex(A, B, c, hit);
+    default: return Status::Unsupported;
+  }
+}
+
+}  // namespace interlock::detail

@@ -1,0 +1,196 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The pair table: one cell per (kind A, kind B), filled in registerContactFns() only.
+#include <cmath>
+#include <stdexcept>
+
+#include "contact/analytic.hpp"
+#include "contact/convex_body.hpp"
+
+namespace interlock {
+
+void Manifold::flip() {
+  for (int i = 0; i < n; ++i) {
+    c[i].normal = -c[i].normal;
+    std::swap(c[i].sub_a, c[i].sub_b);
+  }
+}
+
+const char* backendName(Backend b) {
+  switch (b) {
+    case Backend::CcdGjkEpa: return "ccd-gjk-epa";
+    case Backend::CcdMpr: return "ccd-mpr";
+    case Backend::FclLibccd: return "fcl-libccd";
+    case Backend::FclIndep: return "fcl-indep";
+    case Backend::Sat: return "sat";
+    case Backend::CcdGjkEpaRaw: return "ccd-gjk-epa-raw";
+    default: return "?";
+  }
+}
+std::vector<Backend> allBackends() {
+  std::vector<Backend> v;
+  for (int i = 0; i < static_cast<int>(Backend::Count); ++i) v.push_back(static_cast<Backend>(i));
+  return v;
+}
+std::optional<Backend> backendFromName(const std::string& s) {
+  for (Backend b : allBackends())
+    if (s == backendName(b)) return b;
+  return std::nullopt;
+}
+const char* statusName(Status s) {
+  switch (s) {
+    case Status::Ok: return "ok";
+    case Status::NoConvergence: return "no-convergence";
+    case Status::NotFinite: return "not-finite";
+    case Status::Exception: return "exception";
+    case Status::Unsupported: return "unsupported";
+  }
+  return "?";
+}
+
+namespace {
+using PairFn = Status (*)(const ShapeRef&, const Pose&, const ShapeRef&, const Pose&,
+                          const NarrowphaseOptions&, Manifold&);
+
+struct Table {
+  PairFn fn[kShapeKinds][kShapeKinds] = {};
+};
+
+template <PairFn F>
+Status swapped(const ShapeRef& a, const Pose& Xa, const ShapeRef& b, const Pose& Xb,
+               const NarrowphaseOptions& opt, Manifold& out) {
+  Manifold m;
+  // Warm direction is stored A->B; the swapped call sees B->A.
+  Vec3 w;
+  NarrowphaseOptions o2 = opt;
+  if (opt.warm_dir) w = -*opt.warm_dir, o2.warm_dir = &w;
+  const Status s = F(b, Xb, a, Xa, o2, m);
+  if (opt.warm_dir) *opt.warm_dir = -w;
+  m.flip();
+  for (int i = 0; i < m.n; ++i) out.push(m.c[i]);
+  return s;
+}
+
+Status generic(const ShapeRef& a, const Pose& Xa, const ShapeRef& b, const Pose& Xb,
+               const NarrowphaseOptions& opt, Manifold& out) {
+  Contact c;
+  bool hit = false;
+  const Status s = detail::genericConvex(detail::ConvexBody(a, Xa), detail::ConvexBody(b, Xb),
+                                         opt, c, hit);
+  if (s == Status::Ok && hit) out.push(c);
+  return s;
+}
+
+// Spheres are placed by their pose's position; the orientation does not matter.
+Status sphereSphere(const ShapeRef& a, const Pose& Xa, const ShapeRef& b, const Pose& Xb,
+                    const NarrowphaseOptions& opt, Manifold& out) {
+  if (!opt.analytic) return generic(a, Xa, b, Xb, opt, out);
+  Contact c;
+  if (analytic::sphereSphere(a.as<Sphere>().radius_m, Xa.position_m, b.as<Sphere>().radius_m,
+                             Xb.position_m, c))
+    out.push(c);
+  return Status::Ok;
+}
+Status spherePoly(const ShapeRef& a, const Pose& Xa, const ShapeRef& b, const Pose& Xb,
+                  const NarrowphaseOptions& opt, Manifold& out) {
+  if (!opt.analytic) return generic(a, Xa, b, Xb, opt, out);
+  Contact c;
+  if (analytic::spherePolyhedron(a.as<Sphere>().radius_m, Xa.position_m,
+                                 b.as<ConvexPolyhedron>(), Xb, c))
+    out.push(c);
+  return Status::Ok;
+}
+Status spherePlane(const ShapeRef& a, const Pose& Xa, const ShapeRef&, const Pose& Xb,
+                   const NarrowphaseOptions&, Manifold& out) {
+  Contact c;
+  if (analytic::spherePlane(a.as<Sphere>().radius_m, Xa.position_m, Xb, c)) out.push(c);
+  return Status::Ok;
+}
+Status sphereTriangle(const ShapeRef& a, const Pose& Xa, const ShapeRef& b, const Pose& Xb,
+                      const NarrowphaseOptions& opt, Manifold& out) {
+  if (!opt.analytic) return generic(a, Xa, b, Xb, opt, out);
+  Contact c;
+  if (analytic::sphereTriangle(a.as<Sphere>().radius_m, Xa.position_m, b.as<Triangle>(), Xb, c))
+    out.push(c);
+  return Status::Ok;
+}
+Status polyPlane(const ShapeRef& a, const Pose& Xa, const ShapeRef&, const Pose& Xb,
+                 const NarrowphaseOptions&, Manifold& out) {
+  Contact c;
+  if (analytic::polyhedronPlane(a.as<ConvexPolyhedron>(), Xa, Xb, c)) out.push(c);
+  return Status::Ok;
+}
+
+const Table& table();
+
+// Compound A: each sub-sphere goes back through the table against B.
+Status trisphereAny(const ShapeRef& a, const Pose& Xa, const ShapeRef& b, const Pose& Xb,
+                    const NarrowphaseOptions& opt, Manifold& out) {
+  const auto& T = a.as<TriSphere>();
+  const Sphere s(T.subRadius());
+  const ShapeRef sr(s);
+  const PairFn f = table().fn[static_cast<int>(ShapeKind::Sphere)][static_cast<int>(b.kind)];
+  NarrowphaseOptions o = opt;
+  o.warm_dir = nullptr;  // one direction cannot warm-start three sub-pairs
+  for (int i = 0; i < 3; ++i) {
+    Pose Xs = Xa;
+    Xs.position_m = Xa.toWorld(T.subCentre(i));
+    Manifold m;
+    const Status st = f(sr, Xs, b, Xb, o, m);
+    if (st != Status::Ok) return st;
+    for (int k = 0; k < m.n; ++k) {
+      m.c[k].sub_a = i;
+      out.push(m.c[k]);
+    }
+  }
+  return Status::Ok;
+}
+
+Table build() {
+  Table t;
+  auto reg = [&](ShapeKind a, ShapeKind b, PairFn f, PairFn fswap) {
+    t.fn[static_cast<int>(a)][static_cast<int>(b)] = f;
+    if (a != b) t.fn[static_cast<int>(b)][static_cast<int>(a)] = fswap;
+  };
+  using K = ShapeKind;
+#define REG(A, B, F) reg(K::A, K::B, F, swapped<F>)
+  REG(Sphere, Sphere, sphereSphere);
+  REG(Sphere, Polyhedron, spherePoly);
+  REG(Sphere, Plane, spherePlane);
+  REG(Sphere, Triangle, sphereTriangle);
+  REG(TriSphere, Sphere, trisphereAny);
+  REG(TriSphere, TriSphere, trisphereAny);
+  REG(TriSphere, Polyhedron, trisphereAny);
+  REG(TriSphere, Plane, trisphereAny);
+  REG(TriSphere, Triangle, trisphereAny);
+  REG(Polyhedron, Polyhedron, generic);
+  REG(Polyhedron, Plane, polyPlane);
+  REG(Polyhedron, Triangle, generic);
+#undef REG
+  // Plane-plane, plane-triangle, triangle-triangle stay empty: walls do not collide.
+  return t;
+}
+
+const Table& table() {
+  static const Table t = build();
+  return t;
+}
+}  // namespace
+
+Status collide(const ShapeRef& a, const Pose& Xa, const ShapeRef& b, const Pose& Xb,
+               const NarrowphaseOptions& opt, Manifold& out) {
+  const PairFn f = table().fn[static_cast<int>(a.kind)][static_cast<int>(b.kind)];
+  if (!f)
+    throw std::logic_error(std::string("narrowphase: no pair function for ") +
+                           shapeKindName(a.kind) + "-" + shapeKindName(b.kind) +
+                           " (walls do not collide with walls)");
+  return f(a, Xa, b, Xb, opt, out);
+}
+
+bool touching(const ShapeRef& a, const Pose& Xa, const ShapeRef& b, const Pose& Xb,
+              const NarrowphaseOptions& opt) {
+  Manifold m;
+  collide(a, Xa, b, Xb, opt, m);
+  return m.n > 0;
+}
+
+}  // namespace interlock

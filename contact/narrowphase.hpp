@@ -1,0 +1,100 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// Narrowphase: does a pair of shapes touch, and where.
+///
+/// CONTRACT (every pair type, every backend)
+///   Input   two shapes with their poses X_WA, X_WB (body -> world, metres).
+///   Output  a Manifold of 0..kMaxContacts contacts, all in the WORLD frame:
+///           normal   unit vector pointing from A to B: translating B by depth * normal
+///                    (or A by -depth * normal) brings the pair to touching contact;
+///           depth_m  penetration depth, >= 0 (overlap positive; there is no negative depth:
+///                    separated pairs produce no contact);
+///           point_m  contact point, midway between the deepest points of A and B along the
+///                    normal (for polyhedra: centroid of the penetrating vertices where any);
+///           sub_a/b  index of the sub-body that touches (tri-sphere sphere 0..2, mesh triangle).
+///   Touching (depth exactly 0) counts as contact. Within a relative band of about 1e-9 of the
+///   grain size a backend may decide either way; a contact that shallow carries no force.
+///   A compound (tri-sphere) yields one contact per touching sub-sphere pair.
+///   Ties: concentric spheres take normal +z of the world; a polyhedron face tie takes the
+///   lowest face index. The normal is the minimum-translation direction (for a triangle, it can
+///   point to the triangle's back side when a grain has crossed it: one-sidedness is decided by
+///   the mesh layer).
+///
+/// Numerics: generic convex backends work in a local frame with origin at A's position (and,
+/// for libccd, lengths in units of A's bounding radius): in raw SI coordinates far from the
+/// origin libccd's tolerances misjudge touching (measured before this project; the scorecard's
+/// ccd-gjk-epa-raw row shows it again).
+///
+/// COVERAGE (A down, B across; 'a' analytic override, 'g' generic GJK/EPA backend,
+///           'c' compound forwarded per sub-sphere, '.' deliberately empty)
+///                 sphere  trisph  poly   plane  triangle
+///   sphere          a       c      a      a      a
+///   trisphere       c       c      c      c      c
+///   polyhedron      a       c      g      a      g
+///   plane           a       c      a      .      .
+///   triangle        a       c      g      .      .
+/// The lower triangle is the upper one swapped (normal flipped). Every 'a' cell that has a
+/// generic counterpart (sphere-sphere, sphere-poly, sphere-triangle) is tested against it.
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "shapes/shape.hpp"
+
+namespace interlock {
+
+struct Contact {
+  Vec3 normal = Vec3::UnitZ();  ///< unit, world, A -> B
+  double depth_m = 0;           ///< >= 0
+  Vec3 point_m = Vec3::Zero();  ///< world
+  int sub_a = 0, sub_b = 0;     ///< sub-body indices
+  int feature_b = 0;            ///< for triangles: 0 face, 1 edge, 2 vertex (mesh de-duplication)
+};
+
+constexpr int kMaxContacts = 9;  ///< tri-sphere x tri-sphere
+
+struct Manifold {
+  std::array<Contact, kMaxContacts> c;
+  int n = 0;
+  void clear() { n = 0; }
+  void push(const Contact& k) { c[n++] = k; }
+  void flip();  ///< swap roles of A and B
+};
+
+/// Convex backends, selectable by name.
+enum class Backend : int {
+  CcdGjkEpa = 0,  ///< libccd GJK + EPA in the scaled local frame
+  CcdMpr,         ///< libccd MPR in the scaled local frame
+  FclLibccd,      ///< FCL with its libccd solver (translated local frame)
+  FclIndep,       ///< FCL's own GJK/EPA (translated local frame)
+  Sat,            ///< exact separating-axis reference (polyhedra and triangles)
+  CcdGjkEpaRaw,   ///< libccd GJK + EPA in raw world coordinates (for comparison only)
+  Count
+};
+const char* backendName(Backend b);
+std::optional<Backend> backendFromName(const std::string& name);
+std::vector<Backend> allBackends();
+/// The production default, chosen by the scorecard and benchmark (see README).
+constexpr Backend kDefaultBackend = Backend::CcdGjkEpa;
+
+struct NarrowphaseOptions {
+  Backend backend = kDefaultBackend;
+  bool analytic = true;        ///< use analytic overrides; false forces the generic backend
+  Vec3* warm_dir = nullptr;    ///< in/out: previous A->B normal (world) to warm-start GJK
+  double rel_tol = 1e-10;      ///< backend tolerance in units of A's bounding radius
+};
+
+/// Outcome of one query. Anything but Ok is a backend failure; callers count and report it.
+enum class Status : int { Ok = 0, NoConvergence, NotFinite, Exception, Unsupported };
+const char* statusName(Status s);
+
+/// Adds the contacts of (A, B) to `out` (which it does not clear). Dispatch is one table lookup.
+Status collide(const ShapeRef& a, const Pose& X_WA, const ShapeRef& b, const Pose& X_WB,
+               const NarrowphaseOptions& opt, Manifold& out);
+
+/// Convenience: true if the pair touches.
+bool touching(const ShapeRef& a, const Pose& X_WA, const ShapeRef& b, const Pose& X_WB,
+              const NarrowphaseOptions& opt = {});
+
+}  // namespace interlock

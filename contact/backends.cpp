@@ -85,6 +85,7 @@ Status ccdQuery(const ConvexBody& A, const ConvexBody& B, const NarrowphaseOptio
   ccd_real_t depth = 0;
   ccd_vec3_t dir, pos;
   int r;
+  ++narrowphaseCounters().queries;
   if (opt.backend == Backend::CcdMpr)
     r = ccdMPRPenetration(&oa, &ob, &ccd, &depth, &dir, &pos);
   else
@@ -94,10 +95,34 @@ Status ccdQuery(const ConvexBody& A, const ConvexBody& B, const NarrowphaseOptio
     hit = false;
     return Status::Ok;
   }
+  auto finite = [&]() {
+    return std::isfinite(depth) && std::isfinite(dir.v[0]) && std::isfinite(dir.v[1]) &&
+           std::isfinite(dir.v[2]) && std::isfinite(pos.v[0]) && std::isfinite(pos.v[1]) &&
+           std::isfinite(pos.v[2]);
+  };
+  if (opt.backend != Backend::CcdMpr && (!finite() || depth <= 1e3 * opt.rel_tol)) {
+    // libccd's EPA degenerates when the origin lies in the plane of its simplex: at exact
+    // touching it returns NaN, and for curved supports (spheres) it can report 'touching'
+    // (depth ~ 0) for a deep overlap. MPR does not share that failure mode: take its answer
+    // when it sees more overlap, and count the event.
+    ccd_real_t d2 = 0;
+    ccd_vec3_t dir2, pos2;
+    const int r2 = ccdMPRPenetration(&oa, &ob, &ccd, &d2, &dir2, &pos2);
+    if (r2 == 0 && std::isfinite(d2) && (!finite() || d2 > depth + 1e3 * opt.rel_tol)) {
+      ++narrowphaseCounters().epa_fallbacks;
+      depth = d2;
+      dir = dir2;
+      pos = pos2;
+    } else if (r2 != 0 && !finite()) {
+      hit = false;  // both agree there is (at most) touching contact: report none
+      ++narrowphaseCounters().epa_fallbacks;
+      return Status::Ok;
+    }
+  }
   // libccd: translating obj2 by depth * dir separates the pair, i.e. dir points A -> B.
   Vec3 n(dir.v[0], dir.v[1], dir.v[2]);
   const Vec3 p(pos.v[0], pos.v[1], pos.v[2]);
-  if (!std::isfinite(depth) || !n.allFinite() || !p.allFinite()) return Status::NotFinite;
+  if (!finite()) return Status::NotFinite;
   const double nn = n.norm();
   if (!(nn > 0)) {
     // Exact touching at the origin of the Minkowski difference: EPA has no direction.
@@ -128,8 +153,12 @@ std::shared_ptr<fcl::CollisionGeometryd> fclGeometry(const ConvexBody& b) {
     case ShapeKind::Sphere:
       return std::make_shared<fcl::Sphered>(static_cast<const Sphere*>(b.shape)->radius_m);
     case ShapeKind::Triangle: {
+      // FCL 0.7 has no convex-TriangleP or sphere-TriangleP test (it warns and reports no
+      // contact), so a triangle goes to FCL as a flat two-faced Convex.
       const auto* t = static_cast<const Triangle*>(b.shape);
-      return std::make_shared<fcl::TrianglePd>(t->v[0], t->v[1], t->v[2]);
+      auto verts = std::make_shared<std::vector<fcl::Vector3d>>(t->v.begin(), t->v.end());
+      auto faces = std::make_shared<std::vector<int>>(std::vector<int>{3, 0, 1, 2, 3, 0, 2, 1});
+      return std::make_shared<fcl::Convexd>(verts, 2, faces);
     }
     default: {
       const auto* P = static_cast<const ConvexPolyhedron*>(b.shape);
@@ -177,9 +206,12 @@ Status fclQuery(const ConvexBody& A, const ConvexBody& B, const NarrowphaseOptio
     const auto& k = res.getContact(0);
     if (!std::isfinite(k.penetration_depth) || !k.normal.allFinite() || !k.pos.allFinite())
       return Status::NotFinite;
+    // FCL 0.7's independent solver returns negative depths (and unrelated normals) for
+    // convex pairs; a negative depth breaks the contract, so it is a failure, not a contact.
+    if (k.penetration_depth < 0) return Status::BadOutput;
     hit = true;
     c.normal = k.normal.normalized();  // FCL >= 0.6: from o1 to o2
-    c.depth_m = std::max(0.0, k.penetration_depth);
+    c.depth_m = k.penetration_depth;
     c.point_m = k.pos + origin;
     if (opt.warm_dir) *opt.warm_dir = c.normal;
     return Status::Ok;
@@ -193,15 +225,20 @@ Status fclQuery(const ConvexBody& A, const ConvexBody& B, const NarrowphaseOptio
 Status genericConvex(const ConvexBody& A, const ConvexBody& B, const NarrowphaseOptions& opt,
                      Contact& c, bool& hit) {
   hit = false;
+  Status s;
   switch (opt.backend) {
     case Backend::CcdGjkEpa:
     case Backend::CcdMpr:
-    case Backend::CcdGjkEpaRaw: return ccdQuery(A, B, opt, c, hit);
+    case Backend::CcdGjkEpaRaw: s = ccdQuery(A, B, opt, c, hit); break;
     case Backend::FclLibccd:
-    case Backend::FclIndep: return fclQuery(A, B, opt, c, hit);
+    case Backend::FclIndep: s = fclQuery(A, B, opt, c, hit); break;
     case Backend::Sat: return satConvex(A, B, c, hit);
     default: return Status::Unsupported;
   }
+  // Polytope pairs: the contract's contact point, independent of the backend.
+  if (s == Status::Ok && hit && A.kind != ShapeKind::Sphere && B.kind != ShapeKind::Sphere)
+    c.point_m = polytopeContactPoint(A, B, c.normal, c.depth_m);
+  return s;
 }
 
 }  // namespace interlock::detail

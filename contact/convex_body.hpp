@@ -36,6 +36,9 @@ Status genericConvex(const ConvexBody& A, const ConvexBody& B, const Narrowphase
 /// Exact separating-axis query for polyhedra and triangles (Unsupported for spheres).
 Status satConvex(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& hit);
 
+/// Contact point of two overlapping polytopes (polyhedra/triangles) given the A->B normal.
+Vec3 polytopeContactPoint(const ConvexBody& A, const ConvexBody& B, const Vec3& n, double depth);
+
 /// Overlap of the projections of A and B along unit n (A->B): h_A(n) + h_B(-n) [m]. The
 /// penetration depth is the minimum of this over all directions; a backend's normal is a valid
 /// minimum-translation direction iff its overlap equals the exact depth.

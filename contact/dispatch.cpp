@@ -43,8 +43,14 @@ const char* statusName(Status s) {
     case Status::NotFinite: return "not-finite";
     case Status::Exception: return "exception";
     case Status::Unsupported: return "unsupported";
+    case Status::BadOutput: return "bad-output";
   }
   return "?";
+}
+
+NarrowphaseCounters& narrowphaseCounters() {
+  thread_local NarrowphaseCounters c;
+  return c;
 }
 
 namespace {
@@ -178,6 +184,10 @@ const Table& table() {
 
 Status collide(const ShapeRef& a, const Pose& Xa, const ShapeRef& b, const Pose& Xb,
                const NarrowphaseOptions& opt, Manifold& out) {
+  // A NaN pose would make GJK answer 'separated' and hide the blow-up: report it instead.
+  if (!Xa.position_m.allFinite() || !Xa.orientation.coeffs().allFinite() ||
+      !Xb.position_m.allFinite() || !Xb.orientation.coeffs().allFinite())
+    return Status::NotFinite;
   const PairFn f = table().fn[static_cast<int>(a.kind)][static_cast<int>(b.kind)];
   if (!f)
     throw std::logic_error(std::string("narrowphase: no pair function for ") +

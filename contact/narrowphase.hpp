@@ -9,8 +9,12 @@
 ///                    (or A by -depth * normal) brings the pair to touching contact;
 ///           depth_m  penetration depth, >= 0 (overlap positive; there is no negative depth:
 ///                    separated pairs produce no contact);
-///           point_m  contact point, midway between the deepest points of A and B along the
-///                    normal (for polyhedra: centroid of the penetrating vertices where any);
+///           point_m  contact point at mid-depth. Sphere pairs: midway between the deepest
+///                    points of A and B along the normal. Polytope pairs (polyhedra, triangles,
+///                    every backend alike): centroid of the overlap of the two contact features
+///                    seen along the normal (face-face: clipped polygon; edge-edge: crossing;
+///                    vertex-face: the vertex). Polyhedron-plane: penetration-weighted centroid
+///                    of the submerged vertices;
 ///           sub_a/b  index of the sub-body that touches (tri-sphere sphere 0..2, mesh triangle).
 ///   Touching (depth exactly 0) counts as contact. Within a relative band of about 1e-9 of the
 ///   grain size a backend may decide either way; a contact that shallow carries no force.
@@ -86,8 +90,16 @@ struct NarrowphaseOptions {
 };
 
 /// Outcome of one query. Anything but Ok is a backend failure; callers count and report it.
-enum class Status : int { Ok = 0, NoConvergence, NotFinite, Exception, Unsupported };
+enum class Status : int { Ok = 0, NoConvergence, NotFinite, Exception, Unsupported, BadOutput };
 const char* statusName(Status s);
+
+/// Per-thread counters of backend events that are not failures but are worth reporting.
+struct NarrowphaseCounters {
+  long queries = 0;            ///< generic-backend queries
+  long epa_fallbacks = 0;      ///< libccd EPA degenerate (NaN, or a spurious 'touching' answer
+                               ///< while MPR finds overlap) and answered by MPR instead
+};
+NarrowphaseCounters& narrowphaseCounters();
 
 /// Adds the contacts of (A, B) to `out` (which it does not clear). Dispatch is one table lookup.
 Status collide(const ShapeRef& a, const Pose& X_WA, const ShapeRef& b, const Pose& X_WB,

@@ -86,34 +86,7 @@ Status satConvex(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& hit
   hit = true;
   c.normal = best_n;
   c.depth_m = best;
-  // Contact point: centroid of the vertices of each body that lie inside the other, where any
-  // (face-face and vertex-face contacts); otherwise midway between the two support features.
-  const double tol = 1e-9 * std::max(A.boundingRadius(), 1e-300);
-  auto inside = [&](const Polytope& Q, const Vec3& x) {
-    for (const auto& n : Q.faces)
-      if (n.dot(x) - hmax(Q, n) > tol) return false;
-    return true;
-  };
-  Vec3 sum = Vec3::Zero();
-  int cnt = 0;
-  if (B.kind == ShapeKind::Polyhedron)
-    for (const auto& x : PA.v)
-      if (inside(PB, x)) sum += x, ++cnt;
-  if (A.kind == ShapeKind::Polyhedron)
-    for (const auto& x : PB.v)
-      if (inside(PA, x)) sum += x, ++cnt;
-  if (cnt == 0) {
-    const double ha = hmax(PA, best_n), hb = hmin(PB, best_n);
-    Vec3 fa = Vec3::Zero(), fb = Vec3::Zero();
-    int na = 0, nb = 0;
-    for (const auto& x : PA.v)
-      if (best_n.dot(x) >= ha - tol) fa += x, ++na;
-    for (const auto& x : PB.v)
-      if (best_n.dot(x) <= hb + tol) fb += x, ++nb;
-    sum = 0.5 * (fa / na + fb / nb);
-    cnt = 1;
-  }
-  c.point_m = sum / cnt + origin;
+  c.point_m = polytopeContactPoint(A, B, best_n, best);
   return Status::Ok;
 }
 

@@ -13,6 +13,7 @@
 #include <numeric>
 #include <sstream>
 
+#include "shapes/hull2d.hpp"
 #include "shapes/rng.hpp"
 
 namespace interlock {
@@ -29,33 +30,6 @@ struct Dsu {
   void unite(int a, int b) { p[find(a)] = find(b); }
 };
 
-// Strict 2-D convex hull (monotone chain), collinear points dropped; returns CCW indices.
-std::vector<int> hull2d(const std::vector<Eigen::Vector2d>& q, const std::vector<int>& ids,
-                        double tol) {
-  std::vector<int> order(ids.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return q[a].x() < q[b].x() || (q[a].x() == q[b].x() && q[a].y() < q[b].y());
-  });
-  auto cross = [&](int o, int a, int b) {
-    return (q[a] - q[o]).x() * (q[b] - q[o]).y() - (q[a] - q[o]).y() * (q[b] - q[o]).x();
-  };
-  std::vector<int> h(2 * order.size());
-  int k = 0;
-  for (int i : order) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], i) <= tol) --k;
-    h[k++] = i;
-  }
-  for (int j = static_cast<int>(order.size()) - 2, t = k + 1; j >= 0; --j) {
-    const int i = order[j];
-    while (k >= t && cross(h[k - 2], h[k - 1], i) <= tol) --k;
-    h[k++] = i;
-  }
-  h.resize(std::max(0, k - 1));
-  std::vector<int> out;
-  for (int i : h) out.push_back(ids[i]);
-  return out;
-}
 }  // namespace
 
 PolyMoments polyhedronMoments(const std::vector<Vec3>& v, const std::vector<int>& fs,
@@ -203,7 +177,8 @@ ConvexPolyhedron ConvexPolyhedron::fromPoints(const std::vector<Vec3>& pts,
     const Vec3 e2 = n.cross(e1);
     std::vector<Eigen::Vector2d> q;
     for (int id : ids) q.emplace_back(hv[id].dot(e1), hv[id].dot(e2));
-    std::vector<int> loop = hull2d(q, ids, 1e-14 * diam * diam);
+    std::vector<int> loop;
+    for (int k : geom2::convexHull(q, 1e-14 * diam * diam)) loop.push_back(ids[k]);
     if (loop.size() < 3) continue;  // a zero-area sliver triangle group: its edges live elsewhere
     faces.push_back(loop);
     normals.push_back(n);

@@ -29,3 +29,20 @@ struct ShapeRef {
 };
 
 }  // namespace interlock
+
+#include <variant>
+
+namespace interlock {
+
+/// Owning holder for any one shape (configs, pair files, test scenes).
+struct AnyShape {
+  std::variant<Sphere, TriSphere, ConvexPolyhedron, Plane, Triangle> v;
+  template <class T>
+  AnyShape(T s) : v(std::move(s)) {}
+  ShapeRef ref() const {
+    return std::visit([](const auto& s) { return ShapeRef(s); }, v);
+  }
+  ShapeKind kind() const { return ref().kind; }
+};
+
+}  // namespace interlock

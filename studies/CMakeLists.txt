@@ -1,1 +1,10 @@
+add_library(interlock_studies scorecard.cpp cli/contact_json.cpp)
+target_link_libraries(interlock_studies PUBLIC interlock_contact PRIVATE nlohmann_json::nlohmann_json)
 
+add_executable(interlock cli/main.cpp)
+target_link_libraries(interlock PRIVATE interlock_studies CLI11::CLI11)
+
+if(INTERLOCK_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(benchmarks)
+endif()

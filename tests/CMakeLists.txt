@@ -1,1 +1,37 @@
+include(GoogleTest)
 
+function(interlock_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE interlock_studies GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+interlock_test(test_shapes unit unit/shapes/test_sphere_trisphere.cpp unit/shapes/test_polyhedron.cpp)
+interlock_test(test_contact unit unit/contact/test_pair_table.cpp unit/contact/test_analytic.cpp
+               unit/contact/test_mesh.cpp)
+interlock_test(test_narrowphase_validation validation validation/test_narrowphase_scorecard.cpp)
+interlock_test(test_regression regression regression/test_contact_golden.cpp)
+target_compile_definitions(test_regression PRIVATE
+  INTERLOCK_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/regression/golden")
+
+# Command-line behaviour: bad input names the pair and the field, and exits non-zero.
+set(CLI $<TARGET_FILE:interlock>)
+set(FIX ${CMAKE_CURRENT_SOURCE_DIR}/regression/fixtures)
+add_test(NAME cli.contact_reports_bad_quaternion COMMAND ${CLI} contact ${FIX}/bad_quaternion.json)
+set_tests_properties(cli.contact_reports_bad_quaternion PROPERTIES LABELS unit WILL_FAIL TRUE)
+add_test(NAME cli.contact_bad_quaternion_message COMMAND ${CMAKE_COMMAND}
+  -DCMD=${CLI} -DARGS=contact\;${FIX}/bad_quaternion.json
+  -DEXPECT=pairs\\[1\\]\\.b\\.orientation.*not\ a\ unit\ quaternion -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+set_tests_properties(cli.contact_bad_quaternion_message PROPERTIES LABELS unit)
+add_test(NAME cli.contact_degenerate_vertices_message COMMAND ${CMAKE_COMMAND}
+  -DCMD=${CLI} -DARGS=contact\;${FIX}/coplanar_vertices.json
+  -DEXPECT=pairs\\[0\\]\\.a\\.vertices.*coplanar -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+set_tests_properties(cli.contact_degenerate_vertices_message PROPERTIES LABELS unit)
+add_test(NAME cli.contact_unknown_backend COMMAND ${CMAKE_COMMAND}
+  -DCMD=${CLI} -DARGS=contact\;${FIX}/cubes.json\;--backend\;gjk -DEXPECT=unknown\ --backend -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+set_tests_properties(cli.contact_unknown_backend PROPERTIES LABELS unit)
+add_test(NAME cli.contact_matches_golden COMMAND ${CMAKE_COMMAND}
+  -DCMD=${CLI} -DARGS=contact\;${FIX}/cubes.json -DGOLDEN=${CMAKE_CURRENT_SOURCE_DIR}/regression/golden/cubes_contact.json
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_json.cmake)
+set_tests_properties(cli.contact_matches_golden PROPERTIES LABELS regression)

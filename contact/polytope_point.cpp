@@ -1,0 +1,85 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Contact point of two overlapping polytopes, shared by every backend so that the contract's
+// point does not depend on which algorithm found the normal.
+//
+// Why not the backend's own point: EPA returns some point of the overlap (for a face resting
+// on a face, often a corner), which puts a spurious torque on a resting grain. Here the point is
+// the centroid of the overlap of the two contact features seen along the normal: face-face gives
+// the centroid of the clipped polygon, edge-edge the crossing, vertex-face the vertex; the point
+// sits at mid-depth.
+#include <algorithm>
+#include <cmath>
+
+#include "contact/convex_body.hpp"
+#include "shapes/hull2d.hpp"
+
+namespace interlock::detail {
+
+namespace {
+void worldVertices(const ConvexBody& b, const Vec3& origin, std::vector<Vec3>& out) {
+  if (b.kind == ShapeKind::Polyhedron) {
+    for (const auto& x : static_cast<const ConvexPolyhedron*>(b.shape)->vertices())
+      out.push_back(b.R * x + (b.p - origin));
+  } else {
+    for (const auto& x : static_cast<const Triangle*>(b.shape)->v)
+      out.push_back(b.R * x + (b.p - origin));
+  }
+}
+}  // namespace
+
+Vec3 polytopeContactPoint(const ConvexBody& A, const ConvexBody& B, const Vec3& n, double depth) {
+  using geom2::Vec2;
+  const Vec3 origin = A.p;
+  std::vector<Vec3> VA, VB;
+  worldVertices(A, origin, VA);
+  worldVertices(B, origin, VB);
+  double hA = -1e300, hB = 1e300;
+  for (const auto& x : VA) hA = std::max(hA, n.dot(x));
+  for (const auto& x : VB) hB = std::min(hB, n.dot(x));
+  const double L = A.boundingRadius();
+  const double tol = 1e-9 * L + 1e-6 * std::max(depth, 0.0);
+  const Vec3 e1 = (std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(n).normalized();
+  const Vec3 e2 = n.cross(e1);
+  // Feature of each body inside the overlap slab hB <= n.x <= hA, projected on the plane.
+  auto feature = [&](const std::vector<Vec3>& V, bool isA) {
+    std::vector<Vec2> q;
+    for (const auto& x : V) {
+      const double h = n.dot(x);
+      if (isA ? h >= hB - tol : h <= hA + tol) q.emplace_back(e1.dot(x), e2.dot(x));
+    }
+    std::vector<Vec2> hull;
+    for (int i : geom2::convexHull(q, 1e-12 * L * L)) hull.push_back(q[i]);
+    if (hull.empty() && !q.empty()) hull.push_back(q[0]);
+    return hull;
+  };
+  const std::vector<Vec2> FA = feature(VA, true), FB = feature(VB, false);
+  Vec2 c2;
+  if (FA.size() == 1) {
+    c2 = FA[0];
+  } else if (FB.size() == 1) {
+    c2 = FB[0];
+  } else if (FA.size() == 2 && FB.size() == 2) {
+    // Edge-edge: crossing point of the two projected edges (parallel: middle of the four).
+    const Vec2 p = FA[0], r = FA[1] - FA[0], q = FB[0], s = FB[1] - FB[0];
+    const double den = r.x() * s.y() - r.y() * s.x();
+    if (std::abs(den) > 1e-12 * r.norm() * s.norm()) {
+      const double t = ((q - p).x() * s.y() - (q - p).y() * s.x()) / den;
+      c2 = p + std::clamp(t, 0.0, 1.0) * r;
+    } else {
+      c2 = 0.25 * (FA[0] + FA[1] + FB[0] + FB[1]);
+    }
+  } else {
+    std::vector<Vec2> clipped;
+    if (FB.size() >= 3)
+      clipped = geom2::clipConvex(FA, FB);
+    else
+      clipped = geom2::clipConvex(FB, FA);
+    if (!clipped.empty())
+      c2 = geom2::centroid(clipped);
+    else
+      c2 = 0.5 * (geom2::centroid(FA) + geom2::centroid(FB));
+  }
+  return origin + e1 * c2.x() + e2 * c2.y() + n * (0.5 * (hA + hB));
+}
+
+}  // namespace interlock::detail

@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "shapes/hull2d.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+namespace interlock::geom2 {
+
+namespace {
+double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
+  return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+}
+}  // namespace
+
+std::vector<int> convexHull(const std::vector<Vec2>& q, double tol) {
+  std::vector<int> order(q.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return q[a].x() < q[b].x() || (q[a].x() == q[b].x() && q[a].y() < q[b].y());
+  });
+  if (order.size() < 3) return order;
+  std::vector<int> h(2 * order.size());
+  int k = 0;
+  for (int i : order) {
+    while (k >= 2 && cross(q[h[k - 2]], q[h[k - 1]], q[i]) <= tol) --k;
+    h[k++] = i;
+  }
+  for (int j = static_cast<int>(order.size()) - 2, t = k + 1; j >= 0; --j) {
+    const int i = order[j];
+    while (k >= t && cross(q[h[k - 2]], q[h[k - 1]], q[i]) <= tol) --k;
+    h[k++] = i;
+  }
+  h.resize(std::max(0, k - 1));
+  return h;
+}
+
+std::vector<Vec2> clipConvex(const std::vector<Vec2>& subject, const std::vector<Vec2>& clip) {
+  std::vector<Vec2> out = subject;
+  const size_t m = clip.size();
+  for (size_t e = 0; e < m && !out.empty(); ++e) {
+    const Vec2 a = clip[e], b = clip[(e + 1) % m];
+    std::vector<Vec2> in;
+    in.swap(out);
+    const size_t n = in.size();
+    for (size_t i = 0; i < n; ++i) {
+      const Vec2 p = in[i], q = in[(i + 1) % n];
+      const double dp = cross(a, b, p), dq = cross(a, b, q);
+      if (dp >= 0) out.push_back(p);
+      if ((dp >= 0) != (dq >= 0) && n > 1) out.push_back(p + (q - p) * (dp / (dp - dq)));
+    }
+  }
+  return out;
+}
+
+Vec2 centroid(const std::vector<Vec2>& p) {
+  double A = 0;
+  Vec2 c = Vec2::Zero(), mean = Vec2::Zero();
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Vec2 &a = p[i], &b = p[(i + 1) % p.size()];
+    const double w = a.x() * b.y() - b.x() * a.y();
+    A += w;
+    c += w * (a + b);
+    mean += a;
+  }
+  if (p.empty()) return Vec2::Zero();
+  mean /= static_cast<double>(p.size());
+  // Relative test: a sliver polygon's area centroid is ill-conditioned; use the vertex mean.
+  double ext = 0;
+  for (const auto& x : p) ext = std::max(ext, (x - mean).norm());
+  if (std::abs(A) <= 1e-12 * ext * ext) return mean;
+  return c / (3.0 * A);
+}
+
+}  // namespace interlock::geom2

@@ -1,0 +1,2 @@
+add_executable(bench_narrowphase bench_narrowphase.cpp)
+target_link_libraries(bench_narrowphase PRIVATE interlock_contact benchmark::benchmark)

@@ -1,0 +1,98 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// interlock: command-line entry point. Each subcommand reports bad input with the file, the
+// field and the fix, and exits non-zero.
+#include <CLI/CLI.hpp>
+#include <fstream>
+#include <iostream>
+
+#include "studies/cli/contact_json.hpp"
+#include "studies/scorecard.hpp"
+
+using namespace interlock;
+
+int main(int argc, char** argv) {
+  CLI::App app{"interlock: DEM with polyhedral, tri-sphere and sphere grains"};
+  app.require_subcommand(1);
+
+  auto* sc = app.add_subcommand("scorecard", "verify every narrowphase backend against exact references");
+  int pairs = 300;
+  std::uint64_t seed = 1;
+  std::string json_out;
+  sc->add_option("--pairs", pairs, "random pairs per pair type")->check(CLI::PositiveNumber);
+  sc->add_option("--seed", seed, "seed of the pair generator");
+  sc->add_option("--json", json_out, "also write the scorecard as JSON to this file");
+
+  auto* ct = app.add_subcommand("contact", "narrowphase queries from a JSON pair file");
+  std::string pairs_file, backend_name = backendName(kDefaultBackend);
+  bool generic = false;
+  ct->add_option("PAIRS", pairs_file, "pair file")->required();
+  ct->add_option("--backend", backend_name, "ccd-gjk-epa | ccd-mpr | fcl-libccd | fcl-indep | sat | ccd-gjk-epa-raw");
+  ct->add_flag("--generic", generic, "use the backend also where an analytic override exists");
+
+  auto* sh = app.add_subcommand("shape", "mass properties of a grain shape file (.obj/.stl/.xyz)");
+  std::string shape_file;
+  double scale = 1.0, density = 2875.0;
+  sh->add_option("FILE", shape_file, "shape file")->required();
+  sh->add_option("--scale", scale, "file units to metres (1e-3 for mm)");
+  sh->add_option("--density", density, "kg/m^3");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*sc) {
+      studies::ScorecardConfig cfg;
+      cfg.pairs_per_type = pairs;
+      cfg.seed = seed;
+      std::cout << "interlock narrowphase scorecard: " << pairs
+                << " seeded random pairs per type (grains 3-8 mm, up to 1 m from the origin, "
+                   "most within 2 % of touching) + hard cases\n"
+                << "reference: separating axes (polytopes), closed forms (spheres); default "
+                   "backend: " << backendName(kDefaultBackend) << "\n\n";
+      const auto rows = studies::runScorecard(cfg);
+      studies::printScorecard(rows, std::cout);
+      if (!json_out.empty()) {
+        std::ofstream f(json_out);
+        if (!f) throw std::runtime_error(json_out + ": cannot write the JSON output");
+        f << studies::scorecardJson(rows) << "\n";
+      }
+      // The default backend serves the polytope pairs in production; sphere pairs use the
+      // analytic overrides, for which the generic rows above are the cross-check.
+      int bad = 0;
+      for (const auto& r : rows)
+        if (r.backend == backendName(kDefaultBackend) &&
+            (r.pair_type == "poly-poly" || r.pair_type == "poly-triangle"))
+          bad += r.failures + r.wrong_decisions + r.depth_over_tol;
+      std::cout << "\nproduction path: " << backendName(kDefaultBackend)
+                << " for polyhedron-polyhedron and polyhedron-triangle, analytic overrides for "
+                   "sphere pairs (tri-spheres per sub-sphere)\n"
+                << "default backend on polytope pairs: " << (bad ? "FAILS" : "passes")
+                << " (zero failures, zero wrong decisions, depth within 1 %)\n";
+      return bad ? 3 : 0;
+    }
+    if (*ct) {
+      const auto b = backendFromName(backend_name);
+      if (!b) {
+        std::cerr << "interlock contact: unknown --backend '" << backend_name << "'; choose one of";
+        for (Backend x : allBackends()) std::cerr << " " << backendName(x);
+        std::cerr << "\n";
+        return 2;
+      }
+      std::cout << cli::runContactJson(pairs_file, *b, generic) << "\n";
+      return 0;
+    }
+    if (*sh) {
+      const ConvexPolyhedron P = readPolyhedronFile(shape_file, scale);
+      const MassProperties mp = P.massProperties(density);
+      std::cout << "{\"vertices\": " << P.vertices().size() << ", \"faces\": " << P.numFaces()
+                << ", \"volume_m3\": " << mp.volume_m3 << ", \"mass_kg\": " << mp.mass_kg
+                << ", \"bounding_radius_m\": " << P.boundingRadius()
+                << ", \"volume_equivalent_radius_m\": " << P.volumeEquivalentRadius()
+                << ", \"principal_moments_kgm2\": [" << mp.principal_moments_kgm2[0] << ", "
+                << mp.principal_moments_kgm2[1] << ", " << mp.principal_moments_kgm2[2] << "]}\n";
+      return 0;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "interlock: error: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The production narrowphase must be exact at grain scale: against the separating-axis
+// reference on thousands of seeded pairs (most within 2 % of touching, some deep, up to 1 m from
+// the origin) and the hard cases, the default backend makes no wrong touch decision, reports no
+// failure, and every depth is within 1 % (+1e-9 of the grain size).
+#include <gtest/gtest.h>
+
+#include "studies/scorecard.hpp"
+
+using namespace interlock;
+
+TEST(NarrowphaseScorecard, DefaultBackendIsExactOnPolytopePairs) {
+  studies::ScorecardConfig cfg;
+  cfg.pairs_per_type = 2000;
+  cfg.seed = 2026;
+  cfg.backends = {kDefaultBackend};
+  cfg.types = {scenes::PairType::PolyPoly, scenes::PairType::PolyTriangle};
+  const auto rows = studies::runScorecard(cfg);
+  ASSERT_EQ(rows.size(), 2u);
+  for (const auto& r : rows) {
+    EXPECT_GE(r.pairs, 2000) << r.pair_type;
+    EXPECT_EQ(r.failures, 0) << r.pair_type;
+    EXPECT_EQ(r.wrong_decisions, 0) << r.pair_type;
+    EXPECT_EQ(r.depth_over_tol, 0) << r.pair_type;
+    EXPECT_LT(r.normal_err_max, 1e-3) << r.pair_type << " (degrees)";
+    for (const auto& e : r.failure_examples) ADD_FAILURE() << r.pair_type << ": " << e;
+  }
+}
+
+TEST(NarrowphaseScorecard, RawCoordinatesAreWorseThanTheLocalFrame) {
+  // Why the local frame exists: the same libccd solver in raw SI coordinates far from the
+  // origin misjudges touching. If this ever passes cleanly, the local-frame cost can be revisited.
+  studies::ScorecardConfig cfg;
+  cfg.pairs_per_type = 400;
+  cfg.seed = 3;
+  cfg.hard_cases = false;
+  cfg.backends = {Backend::CcdGjkEpaRaw, kDefaultBackend};
+  cfg.types = {scenes::PairType::PolyPoly};
+  const auto rows = studies::runScorecard(cfg);
+  EXPECT_GT(rows[0].wrong_decisions + rows[0].depth_over_tol, 0);
+  EXPECT_EQ(rows[1].wrong_decisions + rows[1].depth_over_tol, 0);
+}
+
+TEST(NarrowphaseScorecard, BackendFailuresAreCountedAndSurfaced) {
+  studies::ScorecardConfig cfg;
+  cfg.pairs_per_type = 50;
+  cfg.backends = allBackends();
+  cfg.types = {scenes::PairType::PolyPoly};
+  const auto rows = studies::runScorecard(cfg);
+  ASSERT_EQ(rows.size(), allBackends().size());
+  for (const auto& r : rows) {
+    EXPECT_EQ(r.pairs, 50 + 10) << r.backend;  // every pair scored, none dropped
+    // Every failure is accounted for by an example or a count, never lost.
+    if (r.failures + r.wrong_decisions + r.depth_over_tol > 0) EXPECT_FALSE(r.failure_examples.empty());
+  }
+}

@@ -28,6 +28,7 @@ find_package(CGAL REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenMP REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 # libccd must be the double-precision build: the narrowphase passes doubles through ccd_real_t.
 include(CheckCXXSourceCompiles)

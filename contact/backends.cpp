@@ -33,7 +33,6 @@ struct CcdObj {
   const ConvexBody* body;
   Vec3 origin;
   double inv_scale;
-  const Vec3* warm;  // first search direction (A->B normal of the previous step), or null
 };
 
 void ccdSupport(const void* obj, const ccd_vec3_t* dir, ccd_vec3_t* out) {
@@ -54,21 +53,17 @@ void ccdCenter(const void* obj, ccd_vec3_t* out) {
   ccdVec3Set(out, c.x(), c.y(), c.z());
 }
 
-// libccd's GJK looks for the origin in A - B; its first direction is the one it searches along.
-void ccdFirstDir(const void* obj1, const void* obj2, ccd_vec3_t* dir) {
-  const auto* o = static_cast<const CcdObj*>(obj1);
-  if (o->warm && o->warm->squaredNorm() > 0)
-    ccdVec3Set(dir, -o->warm->x(), -o->warm->y(), -o->warm->z());
-  else
-    ccdVec3Set(dir, 1, 0, 0);
-}
+// libccd's GJK first search direction. Seeding it with last step's normal was measured (see
+// README benchmark notes): it does not shorten GJK on polyhedra and makes EPA slower on curved
+// supports, so the warm start is used only for the exact separation early-out.
+void ccdFirstDir(const void*, const void*, ccd_vec3_t* dir) { ccdVec3Set(dir, 1, 0, 0); }
 
 Status ccdQuery(const ConvexBody& A, const ConvexBody& B, const NarrowphaseOptions& opt,
                 Contact& c, bool& hit) {
   const bool raw = opt.backend == Backend::CcdGjkEpaRaw;
   const double L = raw ? 1.0 : A.boundingRadius();
   const Vec3 origin = raw ? Vec3::Zero() : A.p;
-  CcdObj oa{&A, origin, 1.0 / L, opt.warm_dir}, ob{&B, origin, 1.0 / L, nullptr};
+  CcdObj oa{&A, origin, 1.0 / L}, ob{&B, origin, 1.0 / L};
   ccd_t ccd;
   CCD_INIT(&ccd);
   ccd.support1 = ccdSupport;
@@ -193,10 +188,6 @@ Status fclQuery(const ConvexBody& A, const ConvexBody& B, const NarrowphaseOptio
     fcl::CollisionRequestd req(1, true);
     req.gjk_solver_type = opt.backend == Backend::FclIndep ? fcl::GST_INDEP : fcl::GST_LIBCCD;
     req.gjk_tolerance = opt.rel_tol * A.boundingRadius();
-    if (opt.warm_dir && opt.warm_dir->squaredNorm() > 0) {
-      req.enable_cached_gjk_guess = true;
-      req.cached_gjk_guess = -*opt.warm_dir;
-    }
     fcl::CollisionResultd res;
     fcl::collide(&oa, &ob, req, res);
     if (!res.isCollision()) {
@@ -220,11 +211,48 @@ Status fclQuery(const ConvexBody& A, const ConvexBody& B, const NarrowphaseOptio
   }
 }
 
+// After a 'separated' answer, remember a direction that proves it, for next step's early out.
+// Candidates (three, so a pair without one pays ~0.1 us, not a full search): the centre line,
+// and the face normal of each body that best faces the other.
+void storeSeparatingAxis(const ConvexBody& A, const ConvexBody& B, Vec3& warm) {
+  const Vec3 d = (B.p - A.p).normalized();
+  if (!d.allFinite()) return;
+  Vec3 cand[3] = {d, d, d};
+  int nc = 1;
+  auto bestFace = [&](const ConvexBody& X, double sign) {
+    Vec3 best = Vec3::Zero();
+    double bd = -2;
+    if (X.kind == ShapeKind::Polyhedron) {
+      for (const auto& n : static_cast<const ConvexPolyhedron*>(X.shape)->faceNormals()) {
+        const Vec3 w = sign * (X.R * n);
+        if (w.dot(d) > bd) bd = w.dot(d), best = w;
+      }
+    } else if (X.kind == ShapeKind::Triangle) {
+      const Vec3 n = X.R * static_cast<const Triangle*>(X.shape)->normal();
+      best = n.dot(d) >= 0 ? n : Vec3(-n);
+    }
+    if (best.squaredNorm() > 0) cand[nc++] = best;
+  };
+  bestFace(A, 1.0);
+  bestFace(B, -1.0);
+  for (int i = 0; i < nc; ++i)
+    if (projectedOverlap(A, B, cand[i]) < 0) {
+      warm = cand[i];
+      return;
+    }
+}
+
 }  // namespace
 
 Status genericConvex(const ConvexBody& A, const ConvexBody& B, const NarrowphaseOptions& opt,
                      Contact& c, bool& hit) {
   hit = false;
+  // Warm start, exact and backend-independent: DEM pairs persist for many steps, and a direction
+  // that separated (or was the normal of) the pair last step usually still separates it; a
+  // negative projected overlap along any direction proves separation without running GJK.
+  if (opt.warm_dir && opt.warm_dir->squaredNorm() > 0 && opt.backend != Backend::Sat &&
+      projectedOverlap(A, B, opt.warm_dir->normalized()) < 0)
+    return Status::Ok;
   Status s;
   switch (opt.backend) {
     case Backend::CcdGjkEpa:
@@ -238,6 +266,7 @@ Status genericConvex(const ConvexBody& A, const ConvexBody& B, const Narrowphase
   // Polytope pairs: the contract's contact point, independent of the backend.
   if (s == Status::Ok && hit && A.kind != ShapeKind::Sphere && B.kind != ShapeKind::Sphere)
     c.point_m = polytopeContactPoint(A, B, c.normal, c.depth_m);
+  if (s == Status::Ok && !hit && opt.warm_dir) storeSeparatingAxis(A, B, *opt.warm_dir);
   return s;
 }
 

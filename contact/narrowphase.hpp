@@ -85,7 +85,10 @@ constexpr Backend kDefaultBackend = Backend::CcdGjkEpa;
 struct NarrowphaseOptions {
   Backend backend = kDefaultBackend;
   bool analytic = true;        ///< use analytic overrides; false forces the generic backend
-  Vec3* warm_dir = nullptr;    ///< in/out: previous A->B normal (world) to warm-start GJK
+  /// In/out warm start (world, A->B): last step's normal or separating direction. A direction
+  /// along which the projections do not overlap proves separation without running GJK. On
+  /// return it holds the new normal, or a separating direction when one is cheaply found.
+  Vec3* warm_dir = nullptr;
   double rel_tol = 1e-10;      ///< backend tolerance in units of A's bounding radius
 };
 

@@ -1,5 +1,7 @@
-add_library(interlock_studies scorecard.cpp cli/contact_json.cpp)
-target_link_libraries(interlock_studies PUBLIC interlock_contact PRIVATE nlohmann_json::nlohmann_json)
+add_library(interlock_studies scorecard.cpp table.cpp cli/contact_json.cpp
+            config/yaml_check.cpp config/soil_file.cpp)
+target_link_libraries(interlock_studies PUBLIC interlock_contact interlock_wheel yaml-cpp
+                      PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(interlock cli/main.cpp)
 target_link_libraries(interlock PRIVATE interlock_studies CLI11::CLI11)

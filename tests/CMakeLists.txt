@@ -10,6 +10,8 @@ endfunction()
 interlock_test(test_shapes unit unit/shapes/test_sphere_trisphere.cpp unit/shapes/test_polyhedron.cpp)
 interlock_test(test_contact unit unit/contact/test_pair_table.cpp unit/contact/test_analytic.cpp
                unit/contact/test_mesh.cpp)
+interlock_test(test_wheel unit unit/wheel/test_wong_reece.cpp)
+target_compile_definitions(test_wheel PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 interlock_test(test_narrowphase_validation validation validation/test_narrowphase_scorecard.cpp)
 interlock_test(test_regression regression regression/test_contact_golden.cpp)
 target_compile_definitions(test_regression PRIVATE
@@ -35,3 +37,9 @@ add_test(NAME cli.contact_matches_golden COMMAND ${CMAKE_COMMAND}
   -DCMD=${CLI} -DARGS=contact\;${FIX}/cubes.json -DGOLDEN=${CMAKE_CURRENT_SOURCE_DIR}/regression/golden/cubes_contact.json
   -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_json.cmake)
 set_tests_properties(cli.contact_matches_golden PROPERTIES LABELS regression)
+
+# interlock table: the classical model end to end, and a bad config leaves earlier output intact.
+add_test(NAME cli.table_wong_reece_writes_csv_and_json COMMAND ${CMAKE_COMMAND}
+  -DCMD=${CLI} -DCONFIG=${PROJECT_SOURCE_DIR}/studies/configs/table_wong_reece.yaml
+  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/table_case -P ${CMAKE_CURRENT_SOURCE_DIR}/table_case.cmake)
+set_tests_properties(cli.table_wong_reece_writes_csv_and_json PROPERTIES LABELS unit)

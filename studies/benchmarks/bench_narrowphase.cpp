@@ -2,8 +2,9 @@
 // ns per narrowphase query, per backend and pair type, cold and warm-started.
 //
 // Scenes: 256 seeded pairs per type in the contact regime (scenes::randomPairs). "Warm" models a
-// DEM step: the pair moves by 1e-4 of the grain size and turns by 1e-3 rad, and GJK starts from
-// the previous step's normal; "cold" runs the same moved poses with the default first direction.
+// DEM step: the pair moves by 1e-4 of the grain size and turns by 1e-3 rad, and the query gets
+// the previous step's normal or separating direction (an exact early out when it still
+// separates, else GJK's first direction); "cold" runs the same moved poses without it.
 #include <benchmark/benchmark.h>
 
 #include <map>
@@ -33,11 +34,14 @@ const Set& sceneSet(scenes::PairType t) {
     X.position_m += Vec3(1, -1, 0.5).normalized() * (1e-4 * pc.size_m);
     X.orientation = (Quat(Eigen::AngleAxisd(1e-3, Vec3::UnitZ())) * X.orientation).normalized();
     s.moved_b.push_back(X);
+    // Previous step: the query at the unmoved pose leaves its normal or separating direction.
     Manifold m;
     NarrowphaseOptions o;
     o.analytic = false;
+    Vec3 w = (pc.Xb.position_m - pc.Xa.position_m).normalized();
+    o.warm_dir = &w;
     collide(pc.a.ref(), pc.Xa, pc.b.ref(), pc.Xb, o, m);
-    s.warm.push_back(m.n ? m.c[0].normal : Vec3((pc.Xb.position_m - pc.Xa.position_m).normalized()));
+    s.warm.push_back(w);
   }
   return sets.emplace(t, std::move(s)).first->second;
 }
@@ -50,6 +54,7 @@ void BM_Query(benchmark::State& state, Backend b, scenes::PairType t, bool warm,
   o.analytic = analytic;
   size_t i = 0;
   long contacts = 0;
+  const long q0 = narrowphaseCounters().queries;
   for (auto _ : state) {
     const auto& pc = s.cases[i];
     Manifold m;
@@ -60,6 +65,8 @@ void BM_Query(benchmark::State& state, Backend b, scenes::PairType t, bool warm,
     benchmark::DoNotOptimize(m);
     if (++i == s.cases.size()) i = 0;
   }
+  state.counters["libccd_runs_per_query"] = benchmark::Counter(
+      static_cast<double>(narrowphaseCounters().queries - q0) / static_cast<double>(state.iterations()));
   state.counters["contacts_per_query"] =
       benchmark::Counter(static_cast<double>(contacts) / static_cast<double>(state.iterations()));
 }

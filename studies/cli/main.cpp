@@ -2,11 +2,14 @@
 // interlock: command-line entry point. Each subcommand reports bad input with the file, the
 // field and the fix, and exits non-zero.
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 
 #include "studies/cli/contact_json.hpp"
+#include "studies/config/yaml_check.hpp"
 #include "studies/scorecard.hpp"
+#include "studies/table.hpp"
 
 using namespace interlock;
 
@@ -35,6 +38,10 @@ int main(int argc, char** argv) {
   sh->add_option("FILE", shape_file, "shape file")->required();
   sh->add_option("--scale", scale, "file units to metres (1e-3 for mm)");
   sh->add_option("--density", density, "kg/m^3");
+
+  auto* tb = app.add_subcommand("table", "wheel performance table (DP, sinkage, torque vs slip and load)");
+  std::string table_cfg;
+  tb->add_option("CONFIG", table_cfg, "table config (YAML)")->required();
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -77,6 +84,17 @@ int main(int argc, char** argv) {
         return 2;
       }
       std::cout << cli::runContactJson(pairs_file, *b, generic) << "\n";
+      return 0;
+    }
+    if (*tb) {
+      const auto cfg = studies::loadTableConfig(table_cfg);
+      const auto rows = studies::buildTable(cfg);
+      studies::writeTable(cfg, rows);
+      std::printf("%10s %7s %10s %11s %11s %6s\n", "load_N", "slip", "DP_N", "sinkage_mm", "torque_Nm", "valid");
+      for (const auto& r : rows)
+        std::printf("%10.2f %7.3f %10.3f %11.3f %11.4f %6s\n", r.load_N, r.slip, r.dp_N,
+                    1e3 * r.sinkage_m, r.torque_Nm, r.valid ? "yes" : "NO");
+      std::printf("wrote %s and %s\n", cfg.csv_path.c_str(), cfg.json_path.c_str());
       return 0;
     }
     if (*sh) {

@@ -1,0 +1,102 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "studies/config/yaml_check.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace interlock::yamlcheck {
+
+Reader Reader::load(const std::string& path) {
+  try {
+    YAML::Node n = YAML::LoadFile(path);
+    if (!n.IsMap()) throw ConfigError(path + ": expected a YAML mapping of fields at the top level");
+    return Reader(path, n);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(path + ": cannot open the file (check the path)");
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(path + ": not valid YAML (line " + std::to_string(e.mark.line + 1) + "): " + e.msg);
+  }
+}
+
+void Reader::fail(const std::string& key, const std::string& what) const {
+  throw ConfigError(file_ + ": field '" + prefix_ + key + "': " + what);
+}
+
+bool Reader::has(const std::string& key) const { return node_[key].IsDefined() && !node_[key].IsNull(); }
+
+Reader Reader::child(const std::string& key) const {
+  if (!has(key)) fail(key, "missing; add this section");
+  if (!node_[key].IsMap()) fail(key, "expected a mapping of fields");
+  return Reader(file_, node_[key], prefix_ + key + ".");
+}
+
+double Reader::number(const std::string& key, double lo, double hi, const std::string& unit) const {
+  if (!has(key)) fail(key, "missing; give a number in " + unit);
+  double v;
+  try {
+    v = node_[key].as<double>();
+  } catch (const YAML::Exception&) {
+    fail(key, "expected a number in " + unit + ", got '" + node_[key].as<std::string>("?") + "'");
+  }
+  if (!std::isfinite(v) || v < lo || v > hi) {
+    std::ostringstream os;
+    os << "value " << v << " " << unit << " is outside [" << lo << ", " << hi << "]";
+    fail(key, os.str());
+  }
+  return v;
+}
+
+double Reader::number(const std::string& key, double lo, double hi, const std::string& unit,
+                      double fallback) const {
+  return has(key) ? number(key, lo, hi, unit) : fallback;
+}
+
+std::string Reader::text(const std::string& key) const {
+  if (!has(key)) fail(key, "missing; give a text value");
+  if (!node_[key].IsScalar()) fail(key, "expected a text value");
+  return node_[key].as<std::string>();
+}
+
+std::string Reader::text(const std::string& key, const std::string& fallback) const {
+  return has(key) ? text(key) : fallback;
+}
+
+std::vector<double> Reader::numbers(const std::string& key, double lo, double hi,
+                                    const std::string& unit) const {
+  if (!has(key)) fail(key, "missing; give a list of numbers in " + unit);
+  const YAML::Node& n = node_[key];
+  std::vector<double> out;
+  if (n.IsScalar()) {
+    out.push_back(number(key, lo, hi, unit));
+    return out;
+  }
+  if (!n.IsSequence() || n.size() == 0) fail(key, "expected a non-empty list of numbers in " + unit);
+  for (size_t i = 0; i < n.size(); ++i) {
+    double v;
+    try {
+      v = n[i].as<double>();
+    } catch (const YAML::Exception&) {
+      fail(key + "[" + std::to_string(i) + "]", "expected a number in " + unit);
+    }
+    if (!std::isfinite(v) || v < lo || v > hi) {
+      std::ostringstream os;
+      os << "value " << v << " " << unit << " is outside [" << lo << ", " << hi << "]";
+      fail(key + "[" + std::to_string(i) + "]", os.str());
+    }
+    out.push_back(v);
+  }
+  return out;
+}
+
+void Reader::onlyKeys(const std::set<std::string>& allowed) const {
+  for (const auto& kv : node_) {
+    const std::string k = kv.first.as<std::string>();
+    if (!allowed.count(k)) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      fail(k, "unknown field (a typo?); allowed here: " + list);
+    }
+  }
+}
+
+}  // namespace interlock::yamlcheck

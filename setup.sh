@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 
-PKGS=(build-essential cmake ninja-build pkg-config python3
+PKGS=(build-essential cmake ninja-build pkg-config python3 python3-matplotlib
       libeigen3-dev libccd-dev libfcl-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
       libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev)
 missing=()

@@ -1,0 +1,94 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""One plot per sweep: drawbar pull and sinkage versus slip from any number of wheel tables
+(`interlock table` JSON: classical model or DEM) and, optionally, measured data.
+
+usage: plot_sweep.py OUT.png TABLE.json [TABLE.json ...] [--measured FILE.csv] [--load N]
+
+Measured CSV: '#' comment lines, then a header with at least slip,dp_N,sinkage_m (optional
+dp_sd_N, sinkage_sd_m). Uses Debian's python3-matplotlib (installed by setup.sh).
+"""
+import csv
+import json
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def fail(msg):
+    sys.stderr.write("plot_sweep: error: " + msg + "\n")
+    sys.exit(2)
+
+
+def read_measured(path):
+    try:
+        with open(path) as f:
+            rows = [r for r in f if not r.startswith("#") and r.strip()]
+    except OSError as e:
+        fail(f"{path}: cannot read measured data ({e.strerror})")
+    rd = csv.DictReader(rows)
+    need = {"slip", "dp_N", "sinkage_m"}
+    if not rd.fieldnames or not need <= set(rd.fieldnames):
+        fail(f"{path}: header must contain {sorted(need)}; got {rd.fieldnames}")
+    out = []
+    for k, r in enumerate(rd, start=2):
+        try:
+            out.append({key: float(v) for key, v in r.items() if v not in (None, "")})
+        except ValueError:
+            fail(f"{path}: data row {k}: every field must be a number")
+    return out
+
+
+def main(argv):
+    if len(argv) < 3:
+        fail(__doc__)
+    out, args = argv[1], argv[2:]
+    measured, load, tables = None, None, []
+    i = 0
+    while i < len(args):
+        if args[i] == "--measured":
+            measured = read_measured(args[i + 1])
+            i += 2
+        elif args[i] == "--load":
+            load = float(args[i + 1])
+            i += 2
+        else:
+            tables.append(args[i])
+            i += 1
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
+    for t in tables:
+        try:
+            with open(t) as f:
+                j = json.load(f)
+        except (OSError, json.JSONDecodeError) as e:
+            fail(f"{t}: cannot read the table ({e})")
+        rows = [r for r in j["rows"] if load is None or abs(r["load_N"] - load) < 1e-9]
+        rows.sort(key=lambda r: r["slip"])
+        label = j["source"] + (f" ({j['soil']['name']})" if "soil" in j else "")
+        s = [r["slip"] for r in rows]
+        ax1.errorbar(s, [r["dp_N"] for r in rows], yerr=[r["dp_se_N"] for r in rows], marker="o", label=label)
+        ax2.errorbar(s, [1e3 * r["sinkage_m"] for r in rows], yerr=[1e3 * r["sinkage_se_m"] for r in rows],
+                     marker="o", label=label)
+    if measured:
+        s = [r["slip"] for r in measured]
+        ax1.errorbar(s, [r["dp_N"] for r in measured], yerr=[r.get("dp_sd_N", 0) for r in measured],
+                     fmt="ks", label="measured")
+        ax2.errorbar(s, [1e3 * r["sinkage_m"] for r in measured],
+                     yerr=[1e3 * r.get("sinkage_sd_m", 0) for r in measured], fmt="ks", label="measured")
+    ax1.set_xlabel("slip i")
+    ax1.set_ylabel("drawbar pull (N), > 0 pulls forward")
+    ax2.set_xlabel("slip i")
+    ax2.set_ylabel("sinkage (mm)")
+    for a in (ax1, ax2):
+        a.grid(alpha=0.3)
+        a.axhline(0, color="0.5", lw=0.5)
+    ax1.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+
+
+if __name__ == "__main__":
+    main(sys.argv)

@@ -46,6 +46,7 @@ endif()
 
 add_subdirectory(shapes)
 add_subdirectory(contact)
+add_subdirectory(integrate)
 add_subdirectory(wheel)
 add_subdirectory(studies)
 

@@ -1,0 +1,2 @@
+add_library(interlock_integrate world.cpp)
+target_link_libraries(interlock_integrate PUBLIC interlock_contact OpenMP::OpenMP_CXX)

@@ -1,0 +1,612 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "integrate/world.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <sstream>
+
+#include "integrate/rotation.hpp"
+
+namespace interlock {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+int maxSub(ShapeKind k) { return k == ShapeKind::TriSphere ? 3 : 1; }
+
+// Per-contact history, carried from step to step while the contact persists.
+struct HistSlot {
+  int key = -1;  // sub_a * 3 + sub_b; -1 empty
+  bool touched = false;
+  laws::TangentialMindlin::History ht;
+  laws::RollingEPSD::History hr;
+};
+
+struct WallSlot {
+  int wall = -1;  // plane w: w; mesh w: kMeshBase + w; -1 empty
+  int sub_a = 0;
+  bool touched = false;
+  Vec3 normal = Vec3::Zero();
+  Vec3 F = Vec3::Zero();      // force on the particle this step
+  Vec3 point = Vec3::Zero();
+  laws::TangentialMindlin::History ht;
+  laws::RollingEPSD::History hr;
+};
+constexpr int kMeshBase = 1 << 20;
+
+struct Pair {
+  int i, j;
+  int hist_off, cap;
+};
+
+// Kinematics of one side of a contact; mass and inertia are infinite for walls.
+struct Kin {
+  Vec3 x, v, w;
+  double m, I;
+};
+
+struct ForceOut {
+  Vec3 F_B, tau_A, tau_B;
+};
+
+ForceOut contactForce(const Contact& c, const Kin& A, const Kin& B, double R,
+                      const laws::PairParams& pp, const ContactModel& model, double dt,
+                      laws::TangentialMindlin::History& ht, laws::RollingEPSD::History& hr) {
+  const Vec3& n = c.normal;
+  const double delta = c.depth_m;
+  const Vec3 rA = c.point_m - A.x, rB = c.point_m - B.x;
+  const Vec3 vrel = (B.v + B.w.cross(rB)) - (A.v + A.w.cross(rA));
+  const double vn = vrel.dot(n);
+  const Vec3 vt = vrel - vn * n;
+  const double m = 1.0 / (1.0 / A.m + 1.0 / B.m);
+  double Fn, S_n, S_t, c_t;
+  if (model.normal == NormalModel::Hertz) {
+    const double Fel = laws::NormalHertz::force(pp.E_star, R, delta, S_n);
+    Fn = Fel - laws::DampingRestitution::coefficient(pp.beta, S_n, m) * vn;
+    S_t = 8.0 * pp.G_star * std::sqrt(R * delta);
+    c_t = laws::DampingRestitution::coefficient(pp.beta, S_t, m);
+  } else {
+    const auto p = laws::NormalLinear::Params::fromCollisionTime(model.linear_collision_time_s,
+                                                                 pp.restitution, m);
+    Fn = laws::NormalLinear::force(p, delta, vn);
+    S_n = p.k;
+    S_t = model.kt_over_kn * p.k;
+    c_t = model.kt_over_kn * p.c;
+  }
+  // Damping may not pull the grains together: the dashpot only ever pushes apart.
+  const double Fn_rep = std::max(Fn, 0.0);
+  const double Fcoh = pp.k_coh > 0 ? laws::CohesionSJKR::force(pp.k_coh, R, delta) : 0.0;
+  const Vec3 Ft = laws::TangentialMindlin::force(ht, n, vt, dt, S_t, c_t, pp.mu, Fn_rep);
+  Vec3 Mr = Vec3::Zero();
+  if (pp.mu_r > 0) {
+    const double IA = A.I + A.m * rA.squaredNorm(), IB = B.I + B.m * rB.squaredNorm();
+    const double Ir = 1.0 / (1.0 / IA + 1.0 / IB);
+    Mr = laws::RollingEPSD::torque(hr, n, B.w - A.w, dt, S_n, R, pp.mu_r, pp.eta_r, Ir, Fn_rep);
+  }
+  ForceOut o;
+  o.F_B = (Fn_rep - Fcoh) * n + Ft;
+  o.tau_B = rB.cross(o.F_B) + Mr;
+  o.tau_A = -rA.cross(o.F_B) - Mr;
+  return o;
+}
+
+Pose poseOf(const ParticleState& s, int i) {
+  Pose X;
+  X.position_m = s.x[i];
+  X.orientation = s.q[i];
+  return X;
+}
+}  // namespace
+
+struct World::Impl {
+  std::vector<Pair> pairs;
+  std::vector<HistSlot> hist;
+  std::vector<Vec3> warm;
+  std::vector<ForceOut> pair_out;
+  std::vector<int> pair_contacts;
+  std::vector<double> pair_overlap;
+  std::vector<Vec3> x_at_build;
+  double skin = 0;
+  std::vector<int> wall_off;
+  std::vector<WallSlot> wall;
+  std::vector<laws::PairParams> pp;  // material pair table
+  int nmat = 0;
+  std::vector<std::pair<Vec3, Vec3>> mesh_aabb;  // mesh frame
+  const laws::PairParams& params(int a, int b) const { return pp[a * nmat + b]; }
+};
+
+World::World(WorldConfig cfg) : cfg_(std::move(cfg)), impl_(std::make_unique<Impl>()) {
+  dt_ = cfg_.dt;
+  if (cfg_.threads < 1) cfg_.threads = 1;
+}
+World::~World() = default;
+
+void World::setThreads(int t) { cfg_.threads = std::max(1, t); }
+
+int World::addShape(AnyShape s) {
+  shapes_.push_back(std::move(s));
+  refs_.clear();
+  for (const auto& sh : shapes_) refs_.push_back(sh.ref());
+  ready_ = false;
+  return static_cast<int>(shapes_.size()) - 1;
+}
+
+int World::addMaterial(const laws::Material& m) {
+  m.validate("world");
+  materials_.push_back(m);
+  ready_ = false;
+  return static_cast<int>(materials_.size()) - 1;
+}
+
+int World::addParticle(int shape, int material, const Pose& X, const Vec3& v, const Vec3& omega) {
+  if (shape < 0 || shape >= static_cast<int>(shapes_.size()))
+    throw std::invalid_argument("addParticle: unknown shape index " + std::to_string(shape));
+  if (material < 0 || material >= static_cast<int>(materials_.size()))
+    throw std::invalid_argument("addParticle: unknown material index " + std::to_string(material));
+  const AnyShape& sh = shapes_[shape];
+  const double rho = materials_[material].density_kgm3;
+  MassProperties mp;
+  double hertz_r;
+  switch (sh.kind()) {
+    case ShapeKind::Sphere: {
+      const auto& s = std::get<Sphere>(sh.v);
+      mp = s.massProperties(rho);
+      hertz_r = s.radius_m;
+      break;
+    }
+    case ShapeKind::TriSphere: {
+      const auto& s = std::get<TriSphere>(sh.v);
+      mp = s.massProperties(rho);
+      hertz_r = s.subRadius();  // each sub-contact is a sphere contact
+      break;
+    }
+    case ShapeKind::Polyhedron: {
+      const auto& s = std::get<ConvexPolyhedron>(sh.v);
+      mp = s.massProperties(rho);
+      hertz_r = s.volumeEquivalentRadius();  // EDEM-style polyhedral Hertz radius
+      break;
+    }
+    default: throw std::invalid_argument("addParticle: walls are added with addPlane/addMesh");
+  }
+  s_.x.push_back(X.position_m);
+  s_.q.push_back(X.orientation.normalized());
+  s_.v.push_back(v);
+  // Body frames are principal, so I is diagonal there; L = R I R^T omega.
+  const Vec3 I = mp.inertia_kgm2.diagonal();
+  const Mat3 R = X.orientation.normalized().toRotationMatrix();
+  s_.L.push_back(R * I.cwiseProduct(R.transpose() * omega));
+  s_.f.push_back(Vec3::Zero());
+  s_.tau.push_back(Vec3::Zero());
+  s_.inv_mass.push_back(1.0 / mp.mass_kg);
+  s_.inv_inertia.push_back(I.cwiseInverse());
+  s_.shape.push_back(shape);
+  s_.material.push_back(material);
+  s_.mass.push_back(mp.mass_kg);
+  s_.bound_r.push_back(sh.ref().boundingRadius());
+  s_.hertz_r.push_back(hertz_r);
+  s_.inertia_mean.push_back(I.mean());
+  ready_ = false;
+  return static_cast<int>(s_.size()) - 1;
+}
+
+int World::addPlane(PlaneWall w) {
+  planes_.push_back(std::move(w));
+  plane_load_.emplace_back();
+  ready_ = false;
+  return static_cast<int>(planes_.size()) - 1;
+}
+
+int World::addMesh(MeshWall w) {
+  if (!w.mesh) throw std::invalid_argument("addMesh: no mesh");
+  meshes_.push_back(std::move(w));
+  mesh_load_.emplace_back();
+  ready_ = false;
+  return static_cast<int>(meshes_.size()) - 1;
+}
+
+double World::minRayleighTime() const {
+  double t = kInf;
+  for (size_t i = 0; i < s_.size(); ++i) {
+    const auto& m = materials_[s_.material[i]];
+    t = std::min(t, laws::rayleighTime(s_.hertz_r[i], m.density_kgm3, m.shearModulus(), m.nu));
+  }
+  return t;
+}
+
+std::string World::timeStepReport() const {
+  std::ostringstream os;
+  const double tr = minRayleighTime();
+  os << "time step " << dt_ << " s = " << dt_ / tr << " x the smallest Rayleigh time " << tr
+     << " s (safety factor " << cfg_.dt_safety << " when chosen automatically)";
+  return os.str();
+}
+
+void World::ensureReady() {
+  if (ready_) return;
+  if (materials_.empty()) throw std::logic_error("world: add a material first");
+  Impl& I = *impl_;
+  I.nmat = static_cast<int>(materials_.size());
+  I.pp.assign(I.nmat * I.nmat, {});
+  for (int a = 0; a < I.nmat; ++a)
+    for (int b = 0; b < I.nmat; ++b) I.pp[a * I.nmat + b] = laws::PairParams::mix(materials_[a], materials_[b]);
+  for (const auto& p : planes_)
+    if (p.material < 0 || p.material >= I.nmat) throw std::invalid_argument("plane '" + p.name + "': unknown material");
+  I.mesh_aabb.clear();
+  for (const auto& m : meshes_) {
+    if (m.material < 0 || m.material >= I.nmat) throw std::invalid_argument("mesh '" + m.name + "': unknown material");
+    Vec3 lo = Vec3::Constant(kInf), hi = -lo;
+    for (const auto& v : m.mesh->vertices()) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+    I.mesh_aabb.emplace_back(lo, hi);
+  }
+  // Wall contact slots: up to 4 surfaces per sub-body at once (a grain in a box corner has 3).
+  I.wall_off.assign(s_.size() + 1, 0);
+  for (size_t i = 0; i < s_.size(); ++i)
+    I.wall_off[i + 1] = I.wall_off[i] + 4 * maxSub(refs_[s_.shape[i]].kind);
+  std::vector<WallSlot> old = std::move(I.wall);
+  I.wall.assign(I.wall_off.back(), {});
+  for (size_t k = 0; k < std::min(old.size(), I.wall.size()); ++k) I.wall[k] = old[k];
+  if (dt_ <= 0) dt_ = suggestTimeStep();
+  ready_ = true;
+  rebuildNeighbours();
+  computeForces();
+}
+
+void World::rebuildNeighbours() {
+  Impl& I = *impl_;
+  const int n = static_cast<int>(s_.size());
+  double rmax = 0;
+  for (double r : s_.bound_r) rmax = std::max(rmax, r);
+  I.skin = cfg_.skin_fraction * rmax;
+  const double h = 2 * rmax + I.skin;
+  Vec3 lo = Vec3::Constant(kInf), hi = -lo;
+  for (const auto& x : s_.x) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+  std::vector<Pair> pairs;
+  if (n > 1) {
+    // Cell grid; if particles are spread far apart, coarsen so the grid stays O(N).
+    double cell = h;
+    Eigen::Array3i dims;
+    for (;;) {
+      dims = (((hi - lo) / cell).array().floor().cast<int>() + 1).max(1);
+      if (static_cast<double>(dims.prod()) <= 8.0 * n + 64) break;
+      cell *= 1.5;
+    }
+    auto cellOf = [&](const Vec3& x) {
+      Eigen::Array3i c = ((x - lo) / cell).array().floor().cast<int>();
+      c = c.max(0).min(dims - 1);
+      return c;
+    };
+    auto lin = [&](const Eigen::Array3i& c) { return (c.z() * dims.y() + c.y()) * dims.x() + c.x(); };
+    const int ncell = dims.prod();
+    std::vector<int> start(ncell + 1, 0), order(n), cid(n);
+    for (int i = 0; i < n; ++i) ++start[(cid[i] = lin(cellOf(s_.x[i]))) + 1];
+    for (int c = 0; c < ncell; ++c) start[c + 1] += start[c];
+    {
+      std::vector<int> fill(start.begin(), start.end() - 1);
+      for (int i = 0; i < n; ++i) order[fill[cid[i]]++] = i;  // ascending i within a cell
+    }
+    // Two passes over particles (count, then fill) give every particle its own pair range.
+    std::vector<int> cnt(n + 1, 0);
+    auto visit = [&](int i, auto&& emit) {
+      const Eigen::Array3i c = cellOf(s_.x[i]);
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const Eigen::Array3i d = c + Eigen::Array3i(dx, dy, dz);
+            if ((d < 0).any() || (d >= dims).any()) continue;
+            const int cc = lin(d);
+            for (int k = start[cc]; k < start[cc + 1]; ++k) {
+              const int j = order[k];
+              if (j <= i) continue;
+              const double rr = s_.bound_r[i] + s_.bound_r[j] + I.skin;
+              if ((s_.x[j] - s_.x[i]).squaredNorm() < rr * rr) emit(j);
+            }
+          }
+    };
+#pragma omp parallel for schedule(static) num_threads(cfg_.threads)
+    for (int i = 0; i < n; ++i) {
+      int k = 0;
+      visit(i, [&](int) { ++k; });
+      cnt[i + 1] = k;
+    }
+    for (int i = 0; i < n; ++i) cnt[i + 1] += cnt[i];
+    pairs.resize(cnt[n]);
+#pragma omp parallel for schedule(static) num_threads(cfg_.threads)
+    for (int i = 0; i < n; ++i) {
+      int k = cnt[i];
+      visit(i, [&](int j) { pairs[k++] = {i, j, 0, 0}; });
+      std::sort(pairs.begin() + cnt[i], pairs.begin() + cnt[i + 1],
+                [](const Pair& a, const Pair& b) { return a.j < b.j; });
+    }
+  }
+  // History pool, and carry-over from the previous list (both sorted by (i, j)).
+  std::vector<HistSlot> hist;
+  std::vector<Vec3> warm(pairs.size(), Vec3::Zero());
+  int off = 0;
+  for (auto& p : pairs) {
+    p.hist_off = off;
+    p.cap = maxSub(refs_[s_.shape[p.i]].kind) * maxSub(refs_[s_.shape[p.j]].kind);
+    off += p.cap;
+  }
+  hist.resize(off);
+  size_t o = 0;
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    const Pair& p = pairs[k];
+    while (o < I.pairs.size() &&
+           (I.pairs[o].i < p.i || (I.pairs[o].i == p.i && I.pairs[o].j < p.j)))
+      ++o;
+    if (o < I.pairs.size() && I.pairs[o].i == p.i && I.pairs[o].j == p.j) {
+      std::copy_n(I.hist.begin() + I.pairs[o].hist_off, p.cap, hist.begin() + p.hist_off);
+      warm[k] = I.warm[o];
+    }
+  }
+  I.pairs = std::move(pairs);
+  I.hist = std::move(hist);
+  I.warm = std::move(warm);
+  I.pair_out.assign(I.pairs.size(), {});
+  I.pair_contacts.assign(I.pairs.size(), 0);
+  I.pair_overlap.assign(I.pairs.size(), 0.0);
+  I.x_at_build = s_.x;
+  ++rebuilds_;
+}
+
+void World::computeForces() {
+  Impl& I = *impl_;
+  const int n = static_cast<int>(s_.size());
+  const double dt = dt_;
+  for (int i = 0; i < n; ++i) {
+    s_.f[i] = s_.mass[i] * cfg_.gravity;
+    s_.tau[i] = Vec3::Zero();
+  }
+  auto kin = [&](int i) {
+    return Kin{s_.x[i], s_.v[i], s_.omega(i), s_.mass[i], s_.inertia_mean[i]};
+  };
+  const int np = static_cast<int>(I.pairs.size());
+#pragma omp parallel for schedule(dynamic, 256) num_threads(cfg_.threads)
+  for (int k = 0; k < np; ++k) {
+    const Pair& p = I.pairs[k];
+    ForceOut sum{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+    HistSlot* hs = I.hist.data() + p.hist_off;
+    for (int c = 0; c < p.cap; ++c) hs[c].touched = false;
+    Manifold m;
+    NarrowphaseOptions opt = cfg_.narrowphase;
+    opt.warm_dir = &I.warm[k];
+    const Status st = collide(refs_[s_.shape[p.i]], poseOf(s_, p.i), refs_[s_.shape[p.j]],
+                              poseOf(s_, p.j), opt, m);
+    double worst = st == Status::Ok ? 0.0 : kInf;  // a failed query stops the run (guard)
+    if (m.n > 0) {
+      const Kin A = kin(p.i), B = kin(p.j);
+      const auto& pp = I.params(s_.material[p.i], s_.material[p.j]);
+      const double Ri = s_.hertz_r[p.i], Rj = s_.hertz_r[p.j];
+      const double R = Ri * Rj / (Ri + Rj);
+      for (int c = 0; c < m.n; ++c) {
+        const int key = m.c[c].sub_a * 3 + m.c[c].sub_b;
+        HistSlot* h = nullptr;
+        for (int e = 0; e < p.cap && !h; ++e)
+          if (hs[e].key == key) h = &hs[e];
+        for (int e = 0; e < p.cap && !h; ++e)
+          if (hs[e].key < 0) h = &hs[e], *h = HistSlot{}, h->key = key;
+        h->touched = true;
+        const ForceOut f = contactForce(m.c[c], A, B, R, pp, cfg_.model, dt, h->ht, h->hr);
+        sum.F_B += f.F_B;
+        sum.tau_A += f.tau_A;
+        sum.tau_B += f.tau_B;
+        worst = std::max(worst, m.c[c].depth_m / std::min(s_.bound_r[p.i], s_.bound_r[p.j]));
+      }
+    }
+    for (int c = 0; c < p.cap; ++c)
+      if (!hs[c].touched) hs[c] = HistSlot{};  // the contact ended: its history goes
+    I.pair_out[k] = sum;
+    I.pair_contacts[k] = m.n;
+    I.pair_overlap[k] = worst;
+  }
+  // Fixed-order reduction: bit-identical whatever the thread count.
+  max_overlap_frac_ = 0;
+  worst_particle_ = -1;
+  for (int k = 0; k < np; ++k) {
+    const Pair& p = I.pairs[k];
+    s_.f[p.i] -= I.pair_out[k].F_B;
+    s_.f[p.j] += I.pair_out[k].F_B;
+    s_.tau[p.i] += I.pair_out[k].tau_A;
+    s_.tau[p.j] += I.pair_out[k].tau_B;
+    if (I.pair_overlap[k] > max_overlap_frac_) max_overlap_frac_ = I.pair_overlap[k], worst_particle_ = p.i;
+  }
+  // Walls: each particle owns its wall slots, so particles run in parallel.
+  std::vector<double> wall_worst(n, 0.0);
+  if (!planes_.empty() || !meshes_.empty()) {
+#pragma omp parallel for schedule(dynamic, 256) num_threads(cfg_.threads)
+    for (int i = 0; i < n; ++i) {
+      WallSlot* ws = I.wall.data() + I.wall_off[i];
+      const int cap = I.wall_off[i + 1] - I.wall_off[i];
+      for (int e = 0; e < cap; ++e) ws[e].touched = false;
+      const Kin A = kin(i);
+      const ShapeRef& ref = refs_[s_.shape[i]];
+      const Pose Xi = poseOf(s_, i);
+      Vec3 F = Vec3::Zero(), T = Vec3::Zero();
+      double worst = 0;
+      auto apply = [&](int wall, const Contact& c, const Kin& W, int mat) {
+        // Match the surface contact of the previous step: same wall and sub-body, normal within
+        // 30 degrees (a grain sliding across mesh triangles keeps its tangential history).
+        WallSlot* s = nullptr;
+        double best = std::cos(M_PI / 6);
+        for (int e = 0; e < cap; ++e)
+          if (ws[e].wall == wall && ws[e].sub_a == c.sub_a && !ws[e].touched && ws[e].normal.dot(c.normal) > best)
+            best = ws[e].normal.dot(c.normal), s = &ws[e];
+        for (int e = 0; e < cap && !s; ++e)
+          if (ws[e].wall < 0) s = &ws[e], *s = WallSlot{}, s->wall = wall, s->sub_a = c.sub_a;
+        if (!s) {
+          worst = kInf;  // more simultaneous wall contacts than slots: reported by the guard
+          return;
+        }
+        s->touched = true;
+        s->normal = c.normal;
+        const auto& pp = I.params(s_.material[i], mat);
+        const ForceOut f = contactForce(c, A, W, s_.hertz_r[i], pp, cfg_.model, dt, s->ht, s->hr);
+        s->F = -f.F_B;
+        s->point = c.point_m;
+        F -= f.F_B;
+        T += f.tau_A;
+        worst = std::max(worst, c.depth_m / s_.bound_r[i]);
+      };
+      for (int w = 0; w < static_cast<int>(planes_.size()); ++w) {
+        const PlaneWall& P = planes_[w];
+        const Vec3 nW = P.X.orientation * Vec3::UnitZ();
+        if (nW.dot(s_.x[i] - P.X.position_m) > s_.bound_r[i]) continue;
+        Manifold m;
+        collide(ref, Xi, ShapeRef(Plane{}), P.X, cfg_.narrowphase, m);
+        const Kin W{Vec3::Zero(), P.velocity, Vec3::Zero(), kInf, kInf};
+        for (int c = 0; c < m.n; ++c) {
+          Kin Wc = W;
+          Wc.x = m.c[c].point_m;
+          apply(w, m.c[c], Wc, P.material);
+        }
+      }
+      for (int w = 0; w < static_cast<int>(meshes_.size()); ++w) {
+        const MeshWall& M = meshes_[w];
+        const Vec3 xm = M.X.toBody(s_.x[i]);
+        const auto& bb = I.mesh_aabb[w];
+        const double r = s_.bound_r[i];
+        if ((xm.array() < bb.first.array() - r).any() || (xm.array() > bb.second.array() + r).any()) continue;
+        std::vector<Contact> cs;
+        const Status st = collideMesh(ref, Xi, *M.mesh, M.X, cfg_.narrowphase, cs, M.options);
+        if (st != Status::Ok) worst = kInf;
+        for (const auto& c : cs) {
+          const Kin W{M.X.position_m, M.velocity, M.omega, kInf, kInf};
+          apply(kMeshBase + w, c, W, M.material);
+        }
+      }
+      for (int e = 0; e < cap; ++e)
+        if (!ws[e].touched) ws[e] = WallSlot{};
+      s_.f[i] += F;
+      s_.tau[i] += T;
+      wall_worst[i] = worst;
+    }
+  }
+  for (int i = 0; i < n; ++i)
+    if (wall_worst[i] > max_overlap_frac_) max_overlap_frac_ = wall_worst[i], worst_particle_ = i;
+  // Wall loads, summed in particle order.
+  for (auto& l : plane_load_) l = WallLoad{};
+  for (auto& l : mesh_load_) l = WallLoad{};
+  for (const auto& s : I.wall) {
+    if (s.wall < 0) continue;
+    const bool mesh = s.wall >= kMeshBase;
+    const int w = mesh ? s.wall - kMeshBase : s.wall;
+    WallLoad& L = mesh ? mesh_load_[w] : plane_load_[w];
+    const Vec3 ref = mesh ? meshes_[w].X.position_m : planes_[w].X.position_m;
+    L.force -= s.F;
+    L.torque += (s.point - ref).cross(-s.F);
+    ++L.contacts;
+  }
+}
+
+void World::guard() {
+  const int n = static_cast<int>(s_.size());
+  auto fail = [&](int i, const std::string& what) {
+    std::ostringstream os;
+    os << "unstable at step " << steps_ << " (t = " << t_ << " s), particle " << i << ": " << what
+       << ". Try a smaller time step: dt = " << 0.5 * dt_ << " s (now " << dt_
+       << " s; the smallest Rayleigh time is " << minRayleighTime() << " s, and "
+       << cfg_.dt_safety << " of it is " << suggestTimeStep() << " s).";
+    throw InstabilityError(os.str());
+  };
+  for (int i = 0; i < n; ++i) {
+    if (!s_.x[i].allFinite() || !s_.v[i].allFinite() || !s_.L[i].allFinite())
+      fail(i, "position or velocity is NaN/infinite");
+    if (s_.v[i].norm() > cfg_.max_speed_m_s)
+      fail(i, "speed " + std::to_string(s_.v[i].norm()) + " m/s exceeds max_speed_m_s (energy blow-up)");
+  }
+  if (max_overlap_frac_ > cfg_.max_overlap_fraction) {
+    if (std::isinf(max_overlap_frac_))
+      fail(worst_particle_, "narrowphase failure or more simultaneous wall contacts than slots");
+    fail(worst_particle_, "overlap " + std::to_string(max_overlap_frac_) +
+                              " of the grain size exceeds max_overlap_fraction " +
+                              std::to_string(cfg_.max_overlap_fraction));
+  }
+}
+
+void World::step(int nsteps) {
+  ensureReady();
+  Impl& I = *impl_;
+  const int n = static_cast<int>(s_.size());
+  for (int st = 0; st < nsteps; ++st) {
+    const double h = dt_;
+#pragma omp parallel for schedule(static) num_threads(cfg_.threads)
+    for (int i = 0; i < n; ++i) {
+      s_.v[i] += (0.5 * h * s_.inv_mass[i]) * s_.f[i];
+      s_.L[i] += (0.5 * h) * s_.tau[i];
+      s_.x[i] += h * s_.v[i];
+      s_.q[i] = rotateFree(s_.q[i], s_.L[i], s_.inv_inertia[i], h);
+    }
+    for (auto& p : planes_) p.X.position_m += h * p.velocity;
+    for (auto& m : meshes_) {
+      m.X.position_m += h * m.velocity;
+      const double w = m.omega.norm();
+      if (w > 0) m.X.orientation = (Quat(Eigen::AngleAxisd(w * h, m.omega / w)) * m.X.orientation).normalized();
+    }
+    double maxd2 = 0;
+    for (int i = 0; i < n; ++i) maxd2 = std::max(maxd2, (s_.x[i] - I.x_at_build[i]).squaredNorm());
+    if (4 * maxd2 > I.skin * I.skin) rebuildNeighbours();
+    computeForces();
+#pragma omp parallel for schedule(static) num_threads(cfg_.threads)
+    for (int i = 0; i < n; ++i) {
+      s_.v[i] += (0.5 * h * s_.inv_mass[i]) * s_.f[i];
+      s_.L[i] += (0.5 * h) * s_.tau[i];
+    }
+    ++steps_;
+    t_ += h;
+    guard();
+  }
+}
+
+double World::kineticEnergy() const {
+  double e = 0;
+  for (size_t i = 0; i < s_.size(); ++i) {
+    e += 0.5 * s_.mass[i] * s_.v[i].squaredNorm();
+    e += 0.5 * s_.L[i].dot(s_.omega(i));
+  }
+  return e;
+}
+
+double World::potentialEnergy() const {
+  double e = 0;
+  for (size_t i = 0; i < s_.size(); ++i) e -= s_.mass[i] * cfg_.gravity.dot(s_.x[i]);
+  return e;
+}
+
+Vec3 World::linearMomentum() const {
+  Vec3 p = Vec3::Zero();
+  for (size_t i = 0; i < s_.size(); ++i) p += s_.mass[i] * s_.v[i];
+  return p;
+}
+
+Vec3 World::angularMomentum() const {
+  Vec3 L = Vec3::Zero();
+  for (size_t i = 0; i < s_.size(); ++i) L += s_.L[i] + s_.mass[i] * s_.x[i].cross(s_.v[i]);
+  return L;
+}
+
+double World::contactsPerParticle() const {
+  long c = 0;
+  for (int k : impl_->pair_contacts) c += k;
+  return s_.size() ? 2.0 * c / s_.size() : 0.0;
+}
+
+std::uint64_t World::stateHash() const {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](const void* p, size_t nbytes) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (size_t k = 0; k < nbytes; ++k) h = (h ^ b[k]) * 1099511628211ull;
+  };
+  for (size_t i = 0; i < s_.size(); ++i) {
+    mix(s_.x[i].data(), 24);
+    mix(s_.q[i].coeffs().data(), 32);
+    mix(s_.v[i].data(), 24);
+    mix(s_.L[i].data(), 24);
+  }
+  return h;
+}
+
+}  // namespace interlock

@@ -1,0 +1,137 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// The time-stepping core: particles, walls, contact laws, neighbour search, integration.
+///
+/// Step (velocity Verlet with a split rotation): half kick of v and L, drift of x and of q by
+/// rotateFree, forces at the new configuration, second half kick. The force phase is parallel
+/// (OpenMP) over neighbour pairs and over particles for walls, each writing its own slot; the
+/// slots are then summed in a fixed order, so results are bit-identical at any thread count.
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "contact/laws.hpp"
+#include "contact/mesh.hpp"
+#include "integrate/state.hpp"
+
+namespace interlock {
+
+/// Raised when a run goes unstable; the message names the step, the particle and a time step.
+struct InstabilityError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+enum class NormalModel { Hertz, Linear };
+
+struct ContactModel {
+  NormalModel normal = NormalModel::Hertz;
+  /// Linear model only: collision time [s] from which k and c follow per pair (with the pair's
+  /// restitution and effective mass); tangential stiffness = kt_over_kn * k_n.
+  double linear_collision_time_s = 1e-4;
+  double kt_over_kn = 2.0 / 7.0;
+};
+
+struct WorldConfig {
+  Vec3 gravity = Vec3(0, 0, -9.81);
+  double dt = 0;                 ///< 0: choose from the Rayleigh time (see suggestTimeStep)
+  double dt_safety = 0.2;        ///< dt = safety * min Rayleigh time
+  double skin_fraction = 0.2;    ///< Verlet skin as a fraction of the largest bounding radius
+  int threads = 1;
+  ContactModel model;
+  NarrowphaseOptions narrowphase;
+  double max_overlap_fraction = 0.25;  ///< guard: overlap beyond this fraction of grain size
+  double max_speed_m_s = 1e3;          ///< guard: a grain faster than this is a blow-up
+};
+
+struct PlaneWall {
+  std::string name;
+  Pose X;                       ///< solid is z <= 0 in the wall frame
+  Vec3 velocity = Vec3::Zero();
+  int material = 0;
+};
+
+struct MeshWall {
+  std::string name;
+  std::shared_ptr<const TriangleMesh> mesh;
+  Pose X;                       ///< mesh frame; rotation is about X.position_m
+  Vec3 velocity = Vec3::Zero(), omega = Vec3::Zero();
+  int material = 0;
+  MeshContactOptions options;
+};
+
+/// Net contact force and torque on a wall this step (about its reference point).
+struct WallLoad {
+  Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+  int contacts = 0;
+};
+
+class World {
+ public:
+  explicit World(WorldConfig cfg = {});
+  ~World();
+
+  int addShape(AnyShape s);
+  int addMaterial(const laws::Material& m);
+  int addParticle(int shape, int material, const Pose& X, const Vec3& v = Vec3::Zero(),
+                  const Vec3& omega = Vec3::Zero());
+  int addPlane(PlaneWall w);
+  int addMesh(MeshWall w);
+
+  /// Smallest Rayleigh time over the particles [s] and the step it implies.
+  double minRayleighTime() const;
+  double suggestTimeStep() const { return cfg_.dt_safety * minRayleighTime(); }
+  double dt() const { return dt_; }
+  void setTimeStep(double dt) { dt_ = dt; }
+  /// Human-readable time-step report (start-up).
+  std::string timeStepReport() const;
+
+  void step(int n = 1);
+  double time() const { return t_; }
+  long stepCount() const { return steps_; }
+
+  ParticleState& state() { return s_; }
+  const ParticleState& state() const { return s_; }
+  const AnyShape& shape(int i) const { return shapes_[i]; }
+  PlaneWall& plane(int i) { return planes_[i]; }
+  MeshWall& mesh(int i) { return meshes_[i]; }
+  const WallLoad& planeLoad(int i) const { return plane_load_[i]; }
+  const WallLoad& meshLoad(int i) const { return mesh_load_[i]; }
+  const WorldConfig& config() const { return cfg_; }
+  void setThreads(int t);
+
+  double kineticEnergy() const;
+  double potentialEnergy() const;  ///< gravity, relative to z = 0
+  Vec3 linearMomentum() const;
+  Vec3 angularMomentum() const;    ///< about the origin
+  double contactsPerParticle() const;
+  double maxOverlapFraction() const { return max_overlap_frac_; }
+  int neighbourRebuilds() const { return rebuilds_; }
+  /// Order-dependent hash of positions, orientations and velocities (bit-level determinism).
+  std::uint64_t stateHash() const;
+
+ private:
+  struct Impl;
+  void ensureReady();
+  void computeForces();
+  void rebuildNeighbours();
+  void guard();
+
+  WorldConfig cfg_;
+  std::vector<AnyShape> shapes_;
+  std::vector<ShapeRef> refs_;
+  std::vector<laws::Material> materials_;
+  ParticleState s_;
+  std::vector<PlaneWall> planes_;
+  std::vector<MeshWall> meshes_;
+  std::vector<WallLoad> plane_load_, mesh_load_;
+  std::unique_ptr<Impl> impl_;
+  double dt_ = 0, t_ = 0;
+  long steps_ = 0;
+  bool ready_ = false;
+  int rebuilds_ = 0;
+  double max_overlap_frac_ = 0;
+  int worst_particle_ = -1;
+};
+
+}  // namespace interlock

@@ -47,6 +47,7 @@ endif()
 add_subdirectory(shapes)
 add_subdirectory(contact)
 add_subdirectory(integrate)
+add_subdirectory(bed)
 add_subdirectory(wheel)
 add_subdirectory(studies)
 

@@ -95,11 +95,18 @@ Status ccdQuery(const ConvexBody& A, const ConvexBody& B, const NarrowphaseOptio
            std::isfinite(dir.v[2]) && std::isfinite(pos.v[0]) && std::isfinite(pos.v[1]) &&
            std::isfinite(pos.v[2]);
   };
-  if (opt.backend != Backend::CcdMpr && (!finite() || depth <= 1e3 * opt.rel_tol)) {
-    // libccd's EPA degenerates when the origin lies in the plane of its simplex: at exact
-    // touching it returns NaN, and for curved supports (spheres) it can report 'touching'
-    // (depth ~ 0) for a deep overlap. MPR does not share that failure mode: take its answer
-    // when it sees more overlap, and count the event.
+  const bool curved = A.kind == ShapeKind::Sphere || B.kind == ShapeKind::Sphere;
+  if (opt.backend != Backend::CcdMpr && !curved && !finite()) {
+    // libccd's EPA returns NaN when the origin lies on the boundary of the Minkowski difference
+    // (exact touching of two polytopes). The exact separating-axis test answers instead.
+    ++narrowphaseCounters().epa_fallbacks;
+    return satConvex(A, B, c, hit);
+  }
+  if (opt.backend != Backend::CcdMpr && curved && (!finite() || depth <= 1e3 * opt.rel_tol)) {
+    // With a sphere, every support point of the pair lies in one plane through the origin, and
+    // libccd's EPA can report 'touching' (depth ~ 0) for a deep overlap, or NaN. MPR does not
+    // share that failure mode (and is exact for sphere-sphere): take its answer when it sees
+    // more overlap, and count the event.
     ccd_real_t d2 = 0;
     ccd_vec3_t dir2, pos2;
     const int r2 = ccdMPRPenetration(&oa, &ob, &ccd, &d2, &dir2, &pos2);
@@ -253,6 +260,7 @@ Status genericConvex(const ConvexBody& A, const ConvexBody& B, const Narrowphase
   if (opt.warm_dir && opt.warm_dir->squaredNorm() > 0 && opt.backend != Backend::Sat &&
       projectedOverlap(A, B, opt.warm_dir->normalized()) < 0)
     return Status::Ok;
+  const Vec3 prev_dir = opt.warm_dir ? *opt.warm_dir : Vec3::Zero();
   Status s;
   switch (opt.backend) {
     case Backend::CcdGjkEpa:
@@ -263,9 +271,31 @@ Status genericConvex(const ConvexBody& A, const ConvexBody& B, const Narrowphase
     case Backend::Sat: return satConvex(A, B, c, hit);
     default: return Status::Unsupported;
   }
+  const bool polytopes = A.kind != ShapeKind::Sphere && B.kind != ShapeKind::Sphere;
+  // Self-check, two support calls: a minimum-translation answer (n, d) has projected overlap
+  // exactly d along n. libccd's EPA very rarely returns a grossly wrong depth for a pair that
+  // barely touches (seen once in ~3 million queries of a settling cube bed: depth 0.6 of the
+  // grain size for a 2e-7 overlap), which would fire the grains apart. For polytopes the exact
+  // separating-axis test then answers; the event is counted.
+  // It can also stop on a face of the Minkowski difference that is not the nearest one: the
+  // depth is then larger than the overlap along some other direction. Last step's normal and
+  // the centre line are cheap witnesses of that (the true depth is the minimum over all).
+  if (s == Status::Ok && hit && polytopes && opt.backend != Backend::Sat) {
+    const double tol = 1e-5 * A.boundingRadius() + 1e-2 * c.depth_m;
+    bool bad = std::abs(projectedOverlap(A, B, c.normal) - c.depth_m) > tol;
+    const Vec3 d = (B.p - A.p).normalized();
+    if (!bad && d.allFinite()) bad = projectedOverlap(A, B, d) < c.depth_m - tol;
+    if (!bad && prev_dir.squaredNorm() > 0)
+      bad = projectedOverlap(A, B, prev_dir.normalized()) < c.depth_m - tol;
+    if (bad) {
+      ++narrowphaseCounters().epa_fallbacks;
+      const Status st = satConvex(A, B, c, hit);
+      if (opt.warm_dir && hit) *opt.warm_dir = c.normal;
+      return st;
+    }
+  }
   // Polytope pairs: the contract's contact point, independent of the backend.
-  if (s == Status::Ok && hit && A.kind != ShapeKind::Sphere && B.kind != ShapeKind::Sphere)
-    c.point_m = polytopeContactPoint(A, B, c.normal, c.depth_m);
+  if (s == Status::Ok && hit && polytopes) c.point_m = polytopeContactPoint(A, B, c.normal, c.depth_m);
   if (s == Status::Ok && !hit && opt.warm_dir) storeSeparatingAxis(A, B, *opt.warm_dir);
   return s;
 }

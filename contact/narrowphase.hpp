@@ -99,8 +99,10 @@ const char* statusName(Status s);
 /// Per-thread counters of backend events that are not failures but are worth reporting.
 struct NarrowphaseCounters {
   long queries = 0;            ///< generic-backend queries
-  long epa_fallbacks = 0;      ///< libccd EPA degenerate (NaN, or a spurious 'touching' answer
-                               ///< while MPR finds overlap) and answered by MPR instead
+  long epa_fallbacks = 0;      ///< backend answer replaced: NaN at exact touching or a depth
+                               ///< that fails the projected-overlap self-check for polytopes
+                               ///< (answered by SAT), or a spurious 'touching' with a sphere
+                               ///< involved (answered by MPR)
 };
 NarrowphaseCounters& narrowphaseCounters();
 

@@ -13,6 +13,8 @@ interlock_test(test_contact unit unit/contact/test_pair_table.cpp unit/contact/t
 interlock_test(test_wheel unit unit/wheel/test_wong_reece.cpp)
 target_compile_definitions(test_wheel PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 interlock_test(test_narrowphase_validation validation validation/test_narrowphase_scorecard.cpp)
+interlock_test(test_chung_ooi validation validation/test_chung_ooi.cpp)
+interlock_test(test_dynamics validation validation/test_dynamics.cpp)
 interlock_test(test_regression regression regression/test_contact_golden.cpp)
 target_compile_definitions(test_regression PRIVATE
   INTERLOCK_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/regression/golden")

@@ -1,0 +1,2 @@
+add_library(interlock_bed scenes.cpp)
+target_link_libraries(interlock_bed PUBLIC interlock_integrate)

@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "bed/scenes.hpp"
+
+#include <cmath>
+
+#include "shapes/rng.hpp"
+
+namespace interlock::scenes {
+
+GrainKind grainKindFromName(const std::string& s) {
+  if (s == "sphere") return GrainKind::Sphere;
+  if (s == "trisphere") return GrainKind::TriSphere;
+  if (s == "polyhedron") return GrainKind::Polyhedron;
+  throw std::invalid_argument("unknown shape '" + s + "': use sphere, trisphere or polyhedron");
+}
+
+std::unique_ptr<World> makeSettleBox(const SettleBoxParams& p) {
+  auto w = std::make_unique<World>(p.world);
+  int shape;
+  switch (p.kind) {
+    case GrainKind::Sphere: shape = w->addShape(Sphere(p.size_m)); break;
+    case GrainKind::TriSphere: shape = w->addShape(TriSphere::fromCircumscribedRadius(p.size_m)); break;
+    default: shape = w->addShape(ConvexPolyhedron::box(Vec3::Constant(2 * p.size_m))); break;
+  }
+  const double R = w->shape(shape).ref().boundingRadius();
+  const double s = p.spacing_m > 0 ? p.spacing_m : 2.2 * R;
+  const int mat = w->addMaterial(p.material);
+  // Lattice: nx = ny, nz ~ 1.28 nx (benchmark A's 25 x 25 x 32 for 20,000).
+  int nx = std::max(1, static_cast<int>(std::round(std::cbrt(p.particles / 1.28))));
+  if (p.particles == 20000) nx = 25;
+  const int nz = (p.particles + nx * nx - 1) / (nx * nx);
+  const Vec3 L(nx * s, nx * s, nz * s + p.headroom_m);
+  Rng rng(p.seed);
+  int placed = 0;
+  for (int k = 0; k < nz && placed < p.particles; ++k)
+    for (int j = 0; j < nx && placed < p.particles; ++j)
+      for (int i = 0; i < nx && placed < p.particles; ++i, ++placed) {
+        Pose X;
+        X.position_m = Vec3((i + 0.5) * s, (j + 0.5) * s, (k + 0.5) * s);
+        if (p.kind != GrainKind::Sphere) {
+          std::uint64_t st = rng.next();
+          X.orientation = randomRotation(st);
+        }
+        const Vec3 v(rng.uniform(-p.vmax_m_s, p.vmax_m_s), rng.uniform(-p.vmax_m_s, p.vmax_m_s),
+                     rng.uniform(-p.vmax_m_s, p.vmax_m_s));
+        w->addParticle(shape, mat, X, v);
+      }
+  auto wall = [&](const Vec3& at, const Vec3& inward, const char* name) {
+    PlaneWall pw;
+    pw.name = name;
+    pw.X.position_m = at;
+    pw.X.orientation = Quat::FromTwoVectors(Vec3::UnitZ(), inward);
+    pw.material = mat;
+    w->addPlane(pw);
+  };
+  wall(Vec3(0, 0, 0), Vec3::UnitZ(), "floor");
+  wall(Vec3(0, 0, L.z()), -Vec3::UnitZ(), "lid");
+  wall(Vec3(0, 0, 0), Vec3::UnitX(), "x0");
+  wall(Vec3(L.x(), 0, 0), -Vec3::UnitX(), "x1");
+  wall(Vec3(0, 0, 0), Vec3::UnitY(), "y0");
+  wall(Vec3(0, L.y(), 0), -Vec3::UnitY(), "y1");
+  return w;
+}
+
+}  // namespace interlock::scenes

@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// Scene builders shared by tests, benchmarks and studies.
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "contact/scenes.hpp"
+#include "integrate/world.hpp"
+
+namespace interlock::scenes {
+
+enum class GrainKind { Sphere, TriSphere, Polyhedron };
+GrainKind grainKindFromName(const std::string& s);  ///< "sphere" | "trisphere" | "polyhedron"
+
+/// A closed box of six plane walls with grains on a simple-cubic lattice and small random
+/// velocities, falling under gravity: the settling benchmark (peers' benchmark A for spheres:
+/// r = 2 mm, spacing 4.4 mm, 25 x 25 x 32 for 20,000; benchmark B for cubes of 4 mm, spacing 7.2 mm).
+struct SettleBoxParams {
+  GrainKind kind = GrainKind::Sphere;
+  int particles = 20000;
+  double size_m = 2e-3;         ///< sphere radius; tri-sphere circumscribed radius; cube half-edge
+  double spacing_m = 0;         ///< lattice spacing; 0: 2.2 x bounding radius
+  double headroom_m = 0.02;
+  double vmax_m_s = 0.05;       ///< random initial velocity per component, +-vmax
+  std::uint64_t seed = 12345;
+  laws::Material material{"benchA", 1.3e8, 0.3, 2875, 0.5, 0.5, 0, 0.3, 0};
+  WorldConfig world;
+};
+std::unique_ptr<World> makeSettleBox(const SettleBoxParams& p);
+
+}  // namespace interlock::scenes

@@ -48,10 +48,12 @@
 
 namespace interlock {
 
+/// Vectors are left uninitialised on purpose (a Manifold holds nine of these and is built in
+/// the pair loop); every producer sets normal, depth and point.
 struct Contact {
-  Vec3 normal = Vec3::UnitZ();  ///< unit, world, A -> B
-  double depth_m = 0;           ///< >= 0
-  Vec3 point_m = Vec3::Zero();  ///< world
+  Vec3 normal;                  ///< unit, world, A -> B
+  double depth_m;               ///< >= 0
+  Vec3 point_m;                 ///< world
   int sub_a = 0, sub_b = 0;     ///< sub-body indices
   int feature_b = 0;            ///< for triangles: 0 face, 1 edge, 2 vertex (mesh de-duplication)
 };

@@ -11,6 +11,13 @@ namespace interlock {
 
 /// Advances orientation q (body -> world) for step h under constant world angular momentum L_W.
 inline Quat rotateFree(const Quat& q, const Vec3& L_W, const Vec3& inv_I, double h) {
+  if (inv_I.x() == inv_I.y() && inv_I.y() == inv_I.z()) {
+    // Isotropic body (sphere): omega = L / I is constant, the flow is one exact rotation.
+    const Vec3 w = L_W * inv_I.x();
+    const double a = w.norm() * h;
+    if (a == 0) return q;
+    return (Quat(Eigen::AngleAxisd(a, w / w.norm())) * q).normalized();
+  }
   Quat qq = q;
   Vec3 Lb = q.conjugate() * L_W;
   auto sub = [&](int k, double t) {

@@ -29,6 +29,8 @@ struct ParticleState {
 
   size_t size() const { return x.size(); }
   Vec3 omega(size_t i) const {
+    const Vec3& J = inv_inertia[i];
+    if (J.x() == J.y() && J.y() == J.z()) return L[i] * J.x();  // isotropic: no rotation needed
     const Mat3 R = q[i].toRotationMatrix();
     return R * inv_inertia[i].cwiseProduct(R.transpose() * L[i]);
   }

@@ -9,6 +9,7 @@
 #include <limits>
 #include <sstream>
 
+#include "contact/analytic.hpp"
 #include "integrate/rotation.hpp"
 
 namespace interlock {
@@ -110,10 +111,13 @@ struct World::Impl {
   std::vector<int> pair_contacts;
   std::vector<double> pair_overlap;
   std::vector<Vec3> x_at_build;
+  std::vector<int> adj_off, adj;  // per particle: its pairs, 2 * pair + (0: as i, 1: as j), in pair order
   double skin = 0;
   std::vector<int> wall_off;
   std::vector<WallSlot> wall;
   std::vector<laws::PairParams> pp;  // material pair table
+  std::vector<double> wall_worst;
+  std::vector<int> wall_used;  // wall contacts per particle this step
   int nmat = 0;
   std::vector<std::pair<Vec3, Vec3>> mesh_aabb;  // mesh frame
   const laws::PairParams& params(int a, int b) const { return pp[a * nmat + b]; }
@@ -350,6 +354,19 @@ void World::rebuildNeighbours() {
   I.pair_contacts.assign(I.pairs.size(), 0);
   I.pair_overlap.assign(I.pairs.size(), 0.0);
   I.x_at_build = s_.x;
+  // Per-particle pair lists in pair order: the force sum then runs in parallel over particles
+  // and still adds each particle's terms in one fixed order (bit-identical at any thread count).
+  I.adj_off.assign(n + 1, 0);
+  for (const auto& p : I.pairs) ++I.adj_off[p.i + 1], ++I.adj_off[p.j + 1];
+  for (int i = 0; i < n; ++i) I.adj_off[i + 1] += I.adj_off[i];
+  I.adj.resize(I.adj_off[n]);
+  {
+    std::vector<int> fill(I.adj_off.begin(), I.adj_off.end() - 1);
+    for (int k = 0; k < static_cast<int>(I.pairs.size()); ++k) {
+      I.adj[fill[I.pairs[k].i]++] = 2 * k;
+      I.adj[fill[I.pairs[k].j]++] = 2 * k + 1;
+    }
+  }
   ++rebuilds_;
 }
 
@@ -357,14 +374,11 @@ void World::computeForces() {
   Impl& I = *impl_;
   const int n = static_cast<int>(s_.size());
   const double dt = dt_;
-  for (int i = 0; i < n; ++i) {
-    s_.f[i] = s_.mass[i] * cfg_.gravity;
-    s_.tau[i] = Vec3::Zero();
-  }
   auto kin = [&](int i) {
     return Kin{s_.x[i], s_.v[i], s_.omega(i), s_.mass[i], s_.inertia_mean[i]};
   };
   const int np = static_cast<int>(I.pairs.size());
+  const double tp0 = omp_get_wtime();
 #pragma omp parallel for schedule(dynamic, 256) num_threads(cfg_.threads)
   for (int k = 0; k < np; ++k) {
     const Pair& p = I.pairs[k];
@@ -372,10 +386,21 @@ void World::computeForces() {
     HistSlot* hs = I.hist.data() + p.hist_off;
     for (int c = 0; c < p.cap; ++c) hs[c].touched = false;
     Manifold m;
-    NarrowphaseOptions opt = cfg_.narrowphase;
-    opt.warm_dir = &I.warm[k];
-    const Status st = collide(refs_[s_.shape[p.i]], poseOf(s_, p.i), refs_[s_.shape[p.j]],
-                              poseOf(s_, p.j), opt, m);
+    Status st = Status::Ok;
+    const ShapeRef& ra = refs_[s_.shape[p.i]];
+    const ShapeRef& rb = refs_[s_.shape[p.j]];
+    if (ra.kind == ShapeKind::Sphere && rb.kind == ShapeKind::Sphere && cfg_.narrowphase.analytic) {
+      // Sphere pairs (most of a sphere bed): the table's analytic cell, called directly.
+      Contact c;
+      c.sub_a = c.sub_b = c.feature_b = 0;
+      if (analytic::sphereSphere(ra.as<Sphere>().radius_m, s_.x[p.i], rb.as<Sphere>().radius_m, s_.x[p.j], c))
+        m.push(c);
+      if (!s_.x[p.i].allFinite() || !s_.x[p.j].allFinite()) st = Status::NotFinite;
+    } else {
+      NarrowphaseOptions opt = cfg_.narrowphase;
+      opt.warm_dir = &I.warm[k];
+      st = collide(ra, poseOf(s_, p.i), rb, poseOf(s_, p.j), opt, m);
+    }
     double worst = st == Status::Ok ? 0.0 : kInf;  // a failed query stops the run (guard)
     if (m.n > 0) {
       const Kin A = kin(p.i), B = kin(p.j);
@@ -403,25 +428,42 @@ void World::computeForces() {
     I.pair_contacts[k] = m.n;
     I.pair_overlap[k] = worst;
   }
-  // Fixed-order reduction: bit-identical whatever the thread count.
-  max_overlap_frac_ = 0;
-  worst_particle_ = -1;
-  for (int k = 0; k < np; ++k) {
-    const Pair& p = I.pairs[k];
-    s_.f[p.i] -= I.pair_out[k].F_B;
-    s_.f[p.j] += I.pair_out[k].F_B;
-    s_.tau[p.i] += I.pair_out[k].tau_A;
-    s_.tau[p.j] += I.pair_out[k].tau_B;
-    if (I.pair_overlap[k] > max_overlap_frac_) max_overlap_frac_ = I.pair_overlap[k], worst_particle_ = p.i;
+  const double tp1 = omp_get_wtime();
+  prof_.pairs += tp1 - tp0;
+  // Per particle, in parallel: gravity, then its pair terms in pair order, then its walls.
+  // Each particle owns its sums and wall slots: bit-identical whatever the thread count.
+  I.wall_worst.resize(n);
+  I.wall_used.assign(n, 0);
+  // Plane normals and offsets once per step (not once per particle and plane).
+  std::vector<Vec3> plane_n(planes_.size());
+  std::vector<double> plane_o(planes_.size());
+  for (size_t w = 0; w < planes_.size(); ++w) {
+    plane_n[w] = planes_[w].X.orientation * Vec3::UnitZ();
+    plane_o[w] = plane_n[w].dot(planes_[w].X.position_m);
   }
-  // Walls: each particle owns its wall slots, so particles run in parallel.
-  std::vector<double> wall_worst(n, 0.0);
-  if (!planes_.empty() || !meshes_.empty()) {
-#pragma omp parallel for schedule(dynamic, 256) num_threads(cfg_.threads)
-    for (int i = 0; i < n; ++i) {
+  const bool walls = !planes_.empty() || !meshes_.empty();
+#pragma omp parallel for schedule(dynamic, 512) num_threads(cfg_.threads)
+  for (int i = 0; i < n; ++i) {
+    Vec3 fi = s_.mass[i] * cfg_.gravity, ti = Vec3::Zero();
+    for (int a = I.adj_off[i]; a < I.adj_off[i + 1]; ++a) {
+      const int k = I.adj[a] >> 1;
+      const ForceOut& o = I.pair_out[k];
+      if (I.adj[a] & 1) {
+        fi += o.F_B;
+        ti += o.tau_B;
+      } else {
+        fi -= o.F_B;
+        ti += o.tau_A;
+      }
+    }
+    s_.f[i] = fi;
+    s_.tau[i] = ti;
+    I.wall_worst[i] = 0;
+    if (walls) {
       WallSlot* ws = I.wall.data() + I.wall_off[i];
       const int cap = I.wall_off[i + 1] - I.wall_off[i];
-      for (int e = 0; e < cap; ++e) ws[e].touched = false;
+      for (int e = 0; e < cap; ++e)
+        if (ws[e].wall >= 0) ws[e].touched = false;
       const Kin A = kin(i);
       const ShapeRef& ref = refs_[s_.shape[i]];
       const Pose Xi = poseOf(s_, i);
@@ -453,10 +495,15 @@ void World::computeForces() {
       };
       for (int w = 0; w < static_cast<int>(planes_.size()); ++w) {
         const PlaneWall& P = planes_[w];
-        const Vec3 nW = P.X.orientation * Vec3::UnitZ();
-        if (nW.dot(s_.x[i] - P.X.position_m) > s_.bound_r[i]) continue;
+        if (plane_n[w].dot(s_.x[i]) - plane_o[w] > s_.bound_r[i]) continue;
         Manifold m;
-        collide(ref, Xi, ShapeRef(Plane{}), P.X, cfg_.narrowphase, m);
+        if (ref.kind == ShapeKind::Sphere) {
+          Contact c;
+          c.sub_a = c.sub_b = c.feature_b = 0;
+          if (analytic::spherePlane(ref.as<Sphere>().radius_m, s_.x[i], P.X, c)) m.push(c);
+        } else {
+          collide(ref, Xi, ShapeRef(Plane{}), P.X, cfg_.narrowphase, m);
+        }
         const Kin W{Vec3::Zero(), P.velocity, Vec3::Zero(), kInf, kInf};
         for (int c = 0; c < m.n; ++c) {
           Kin Wc = W;
@@ -478,19 +525,39 @@ void World::computeForces() {
           apply(kMeshBase + w, c, W, M.material);
         }
       }
+      int used = 0;
       for (int e = 0; e < cap; ++e)
-        if (!ws[e].touched) ws[e] = WallSlot{};
+        if (ws[e].wall >= 0 && !ws[e].touched) ws[e] = WallSlot{};
+        else if (ws[e].wall >= 0) ++used;
+      I.wall_used[i] = used;
       s_.f[i] += F;
       s_.tau[i] += T;
-      wall_worst[i] = worst;
+      I.wall_worst[i] = worst;
     }
   }
-  for (int i = 0; i < n; ++i)
-    if (wall_worst[i] > max_overlap_frac_) max_overlap_frac_ = wall_worst[i], worst_particle_ = i;
+  const double tp2 = omp_get_wtime();
+  prof_.particles += tp2 - tp1;
+  // Worst overlap: a max, independent of order; the particle is looked up only when needed.
+  double worst = 0;
+#pragma omp parallel for schedule(static) num_threads(cfg_.threads) reduction(max : worst)
+  for (int k = 0; k < np; ++k) worst = std::max(worst, I.pair_overlap[k]);
+#pragma omp parallel for schedule(static) num_threads(cfg_.threads) reduction(max : worst)
+  for (int i = 0; i < n; ++i) worst = std::max(worst, I.wall_worst[i]);
+  max_overlap_frac_ = worst;
+  worst_particle_ = -1;
+  if (worst > cfg_.max_overlap_fraction) {
+    for (int k = 0; k < np && worst_particle_ < 0; ++k)
+      if (I.pair_overlap[k] == worst) worst_particle_ = I.pairs[k].i;
+    for (int i = 0; i < n && worst_particle_ < 0; ++i)
+      if (I.wall_worst[i] == worst) worst_particle_ = i;
+  }
   // Wall loads, summed in particle order.
   for (auto& l : plane_load_) l = WallLoad{};
   for (auto& l : mesh_load_) l = WallLoad{};
-  for (const auto& s : I.wall) {
+  for (int i = 0; i < n; ++i) {
+    if (!I.wall_used[i]) continue;
+    for (int e = I.wall_off[i]; e < I.wall_off[i + 1]; ++e) {
+    const WallSlot& s = I.wall[e];
     if (s.wall < 0) continue;
     const bool mesh = s.wall >= kMeshBase;
     const int w = mesh ? s.wall - kMeshBase : s.wall;
@@ -499,7 +566,9 @@ void World::computeForces() {
     L.force -= s.F;
     L.torque += (s.point - ref).cross(-s.F);
     ++L.contacts;
+    }
   }
+  prof_.serial += omp_get_wtime() - tp2;
 }
 
 void World::guard() {
@@ -512,11 +581,18 @@ void World::guard() {
        << cfg_.dt_safety << " of it is " << suggestTimeStep() << " s).";
     throw InstabilityError(os.str());
   };
-  for (int i = 0; i < n; ++i) {
+  // Parallel scan for the first bad particle (a min: independent of order), then report it.
+  int first = n;
+  const double vmax2 = cfg_.max_speed_m_s * cfg_.max_speed_m_s;
+#pragma omp parallel for schedule(static) num_threads(cfg_.threads) reduction(min : first)
+  for (int i = 0; i < n; ++i)
+    if (!(s_.v[i].squaredNorm() <= vmax2) || !s_.x[i].allFinite() || !s_.L[i].allFinite())
+      first = std::min(first, i);
+  if (first < n) {
+    const int i = first;
     if (!s_.x[i].allFinite() || !s_.v[i].allFinite() || !s_.L[i].allFinite())
       fail(i, "position or velocity is NaN/infinite");
-    if (s_.v[i].norm() > cfg_.max_speed_m_s)
-      fail(i, "speed " + std::to_string(s_.v[i].norm()) + " m/s exceeds max_speed_m_s (energy blow-up)");
+    fail(i, "speed " + std::to_string(s_.v[i].norm()) + " m/s exceeds max_speed_m_s (energy blow-up)");
   }
   if (max_overlap_frac_ > cfg_.max_overlap_fraction) {
     if (std::isinf(max_overlap_frac_))
@@ -533,6 +609,7 @@ void World::step(int nsteps) {
   const int n = static_cast<int>(s_.size());
   for (int st = 0; st < nsteps; ++st) {
     const double h = dt_;
+    const double t0 = omp_get_wtime();
 #pragma omp parallel for schedule(static) num_threads(cfg_.threads)
     for (int i = 0; i < n; ++i) {
       s_.v[i] += (0.5 * h * s_.inv_mass[i]) * s_.f[i];
@@ -547,9 +624,14 @@ void World::step(int nsteps) {
       if (w > 0) m.X.orientation = (Quat(Eigen::AngleAxisd(w * h, m.omega / w)) * m.X.orientation).normalized();
     }
     double maxd2 = 0;
+#pragma omp parallel for schedule(static) num_threads(cfg_.threads) reduction(max : maxd2)
     for (int i = 0; i < n; ++i) maxd2 = std::max(maxd2, (s_.x[i] - I.x_at_build[i]).squaredNorm());
+    const double t1 = omp_get_wtime();
+    prof_.integrate += t1 - t0;
     if (4 * maxd2 > I.skin * I.skin) rebuildNeighbours();
+    prof_.neighbours += omp_get_wtime() - t1;
     computeForces();
+    const double t2 = omp_get_wtime();
 #pragma omp parallel for schedule(static) num_threads(cfg_.threads)
     for (int i = 0; i < n; ++i) {
       s_.v[i] += (0.5 * h * s_.inv_mass[i]) * s_.f[i];
@@ -557,7 +639,10 @@ void World::step(int nsteps) {
     }
     ++steps_;
     t_ += h;
+    const double t3 = omp_get_wtime();
+    prof_.integrate += t3 - t2;
     guard();
+    prof_.guard += omp_get_wtime() - t3;
   }
 }
 

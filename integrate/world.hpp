@@ -107,6 +107,12 @@ class World {
   double contactsPerParticle() const;
   double maxOverlapFraction() const { return max_overlap_frac_; }
   int neighbourRebuilds() const { return rebuilds_; }
+  /// Wall-clock seconds spent per phase since construction: integrate, neighbours, pairs,
+  /// particles (pair sums and walls), serial (reductions, wall loads), guard.
+  struct Profile {
+    double integrate = 0, neighbours = 0, pairs = 0, particles = 0, serial = 0, guard = 0;
+  };
+  const Profile& profile() const { return prof_; }
   /// Order-dependent hash of positions, orientations and velocities (bit-level determinism).
   std::uint64_t stateHash() const;
 
@@ -131,6 +137,7 @@ class World {
   bool ready_ = false;
   int rebuilds_ = 0;
   double max_overlap_frac_ = 0;
+  Profile prof_;
   int worst_particle_ = -1;
 };
 

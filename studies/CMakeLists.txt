@@ -1,4 +1,4 @@
-add_library(interlock_studies scorecard.cpp table.cpp cli/contact_json.cpp
+add_library(interlock_studies scorecard.cpp table.cpp bench_settle.cpp cli/contact_json.cpp
             config/yaml_check.cpp config/soil_file.cpp)
 target_link_libraries(interlock_studies PUBLIC interlock_contact interlock_integrate interlock_bed interlock_wheel yaml-cpp
                       PRIVATE nlohmann_json::nlohmann_json)

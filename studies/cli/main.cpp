@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "studies/cli/contact_json.hpp"
+#include "studies/bench_settle.hpp"
 #include "studies/config/yaml_check.hpp"
 #include "studies/scorecard.hpp"
 #include "studies/table.hpp"
@@ -42,6 +43,20 @@ int main(int argc, char** argv) {
   auto* tb = app.add_subcommand("table", "wheel performance table (DP, sinkage, torque vs slip and load)");
   std::string table_cfg;
   tb->add_option("CONFIG", table_cfg, "table config (YAML)")->required();
+
+  auto* bench = app.add_subcommand("bench", "benchmarks");
+  auto* settle = bench->add_subcommand("settle", "settling in a closed box under gravity (one JSON line)");
+  bench->require_subcommand(1);
+  std::string b_shape = "sphere";
+  int b_particles = 20000, b_steps = 20000, b_threads = 2;
+  double b_dt = 1e-5, b_size = 0;
+  settle->add_option("--shape", b_shape, "sphere | trisphere | polyhedron")
+      ->check(CLI::IsMember({"sphere", "trisphere", "polyhedron"}));
+  settle->add_option("--particles", b_particles, "number of grains")->check(CLI::PositiveNumber);
+  settle->add_option("--steps", b_steps, "time steps")->check(CLI::PositiveNumber);
+  settle->add_option("--threads", b_threads, "OpenMP threads")->check(CLI::PositiveNumber);
+  settle->add_option("--dt", b_dt, "time step [s] (benchmark A: 1e-5)")->check(CLI::PositiveNumber);
+  settle->add_option("--size", b_size, "sphere radius / tri-sphere circumscribed radius / cube half-edge [m]");
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -86,6 +101,22 @@ int main(int argc, char** argv) {
       std::cout << cli::runContactJson(pairs_file, *b, generic) << "\n";
       return 0;
     }
+    if (*settle) {
+      scenes::SettleBoxParams p;
+      p.kind = scenes::grainKindFromName(b_shape);
+      p.particles = b_particles;
+      p.world.threads = b_threads;
+      p.world.dt = b_dt;
+      // Benchmark A: spheres r = 2 mm, spacing 4.4 mm. Benchmark B: cubes of 4 mm, spacing 7.2 mm.
+      if (p.kind == scenes::GrainKind::Sphere) p.size_m = 2e-3, p.spacing_m = 4.4e-3;
+      if (p.kind == scenes::GrainKind::Polyhedron) p.size_m = 2e-3, p.spacing_m = 7.2e-3;
+      if (p.kind == scenes::GrainKind::TriSphere) p.size_m = 3.9e-3;
+      if (b_size > 0) p.size_m = b_size, p.spacing_m = 0;
+      auto r = studies::runSettleBench(p, b_steps);
+      r.shape = b_shape;
+      std::cout << r.json() << std::endl;
+      return 0;
+    }
     if (*tb) {
       const auto cfg = studies::loadTableConfig(table_cfg);
       const auto rows = studies::buildTable(cfg);
@@ -108,6 +139,9 @@ int main(int argc, char** argv) {
                 << mp.principal_moments_kgm2[1] << ", " << mp.principal_moments_kgm2[2] << "]}\n";
       return 0;
     }
+  } catch (const InstabilityError& e) {
+    std::cerr << "interlock: " << e.what() << "\n";
+    return 4;
   } catch (const std::exception& e) {
     std::cerr << "interlock: error: " << e.what() << "\n";
     return 2;

@@ -1,0 +1,106 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "contact/mesh_io.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace interlock {
+
+TriangleMesh readStlMesh(const std::string& path, const StlOptions& opt) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ShapeError(path + ": cannot open the STL file (check the path)");
+  const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<Vec3> corners;  // 3 per triangle, as read
+  const bool ascii = data.compare(0, 5, "solid") == 0 && data.find("facet") != std::string::npos &&
+                     data.find("vertex") != std::string::npos;
+  if (ascii) {
+    std::istringstream ss(data);
+    std::string line;
+    int no = 0;
+    while (std::getline(ss, line)) {
+      ++no;
+      std::istringstream ls(line);
+      std::string w;
+      ls >> w;
+      if (w != "vertex") continue;
+      double x, y, z;
+      if (!(ls >> x >> y >> z))
+        throw ShapeError(path + ":" + std::to_string(no) + ": 'vertex' needs three numbers");
+      corners.emplace_back(x, y, z);
+    }
+    if (corners.size() % 3)
+      throw ShapeError(path + ": ASCII STL has " + std::to_string(corners.size()) +
+                       " vertices, not a multiple of 3 (a facet is incomplete)");
+  } else {
+    if (data.size() < 84) throw ShapeError(path + ": binary STL shorter than its 84-byte header");
+    std::uint32_t n;
+    std::memcpy(&n, data.data() + 80, 4);
+    if (data.size() < 84 + 50ull * n)
+      throw ShapeError(path + ": binary STL truncated: header says " + std::to_string(n) +
+                       " triangles, the file holds " + std::to_string((data.size() - 84) / 50));
+    for (std::uint32_t t = 0; t < n; ++t)
+      for (int k = 0; k < 3; ++k) {
+        float f[3];
+        std::memcpy(f, data.data() + 84 + 50ull * t + 12 + 12 * k, 12);
+        corners.emplace_back(f[0], f[1], f[2]);
+      }
+  }
+  if (corners.empty()) throw ShapeError(path + ": no triangles");
+  // Weld by exact coordinates.
+  std::map<std::array<double, 3>, int> index;
+  std::vector<Vec3> verts;
+  std::vector<std::array<int, 3>> tris;
+  for (size_t t = 0; t < corners.size() / 3; ++t) {
+    std::array<int, 3> tri{};
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 p = corners[3 * t + k] * opt.scale;
+      if (!p.allFinite()) throw ShapeError(path + ": triangle " + std::to_string(t) + " has a NaN/infinite vertex");
+      const auto key = std::array<double, 3>{p.x(), p.y(), p.z()};
+      auto it = index.find(key);
+      if (it == index.end()) it = index.emplace(key, static_cast<int>(verts.size())).first, verts.push_back(p);
+      tri[k] = it->second;
+    }
+    if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2])
+      throw ShapeError(path + ": triangle " + std::to_string(t) +
+                       " is degenerate (two corners coincide); remove it or re-export the mesh");
+    tris.push_back(tri);
+  }
+  Vec3 lo = verts[0], hi = verts[0];
+  for (const auto& v : verts) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  const double diag = (hi - lo).norm();
+  if (diag > opt.max_size_m || diag < opt.min_size_m) {
+    std::ostringstream os;
+    os << path << ": mesh is " << diag << " m across after scale " << opt.scale
+       << ", outside [" << opt.min_size_m << ", " << opt.max_size_m << "] m: wrong units? "
+       << (diag > opt.max_size_m ? "a file in millimetres needs scale 1e-3" : "check the scale");
+    throw ShapeError(os.str());
+  }
+  if (opt.require_closed) {
+    std::map<std::pair<int, int>, int> use;
+    for (const auto& t : tris)
+      for (int k = 0; k < 3; ++k) {
+        int a = t[k], b = t[(k + 1) % 3];
+        if (a > b) std::swap(a, b);
+        ++use[{a, b}];
+      }
+    int open = 0, nonmanifold = 0;
+    std::pair<int, int> example{-1, -1};
+    for (const auto& [e, c] : use) {
+      if (c == 1) ++open, example = e;
+      if (c > 2) ++nonmanifold;
+    }
+    if (open || nonmanifold) {
+      std::ostringstream os;
+      os << path << ": mesh is not closed: " << open << " edges belong to one triangle only (holes)";
+      if (open) os << ", e.g. between " << verts[example.first].transpose() << " and " << verts[example.second].transpose();
+      os << "; " << nonmanifold << " edges to more than two. Repair the mesh or set require_closed = false for an open wall";
+      throw ShapeError(os.str());
+    }
+  }
+  return TriangleMesh(std::move(verts), std::move(tris), path);
+}
+
+}  // namespace interlock

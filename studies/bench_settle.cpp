@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "studies/bench_settle.hpp"
+
+#include <sys/resource.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+
+namespace interlock::studies {
+
+std::string SettleBenchResult::json() const {
+  nlohmann::json j = {{"benchmark", "settle"},
+                      {"shape", shape},
+                      {"particles", particles},
+                      {"steps", steps},
+                      {"threads", threads},
+                      {"dt_s", dt_s},
+                      {"setup_s", setup_s},
+                      {"wall_s", wall_s},
+                      {"particle_steps_per_s", particle_steps_per_s},
+                      {"dense_particle_steps_per_s", dense_particle_steps_per_s},
+                      {"contacts_per_particle", contacts_per_particle},
+                      {"peak_rss_mb", peak_rss_mb},
+                      {"profile_s", {{"integrate", profile.integrate}, {"neighbours", profile.neighbours},
+                                     {"pairs", profile.pairs}, {"particles", profile.particles},
+                                     {"serial", profile.serial}, {"guard", profile.guard}}}};
+  return j.dump();
+}
+
+SettleBenchResult runSettleBench(const scenes::SettleBoxParams& p, int steps) {
+  using clk = std::chrono::steady_clock;
+  SettleBenchResult r;
+  const auto t0 = clk::now();
+  auto w = scenes::makeSettleBox(p);
+  w->step(0);  // build neighbours and initial forces outside the timed loop
+  r.setup_s = std::chrono::duration<double>(clk::now() - t0).count();
+  const int dense = steps / 5;
+  const auto t1 = clk::now();
+  w->step(steps - dense);
+  const auto t2 = clk::now();
+  w->step(dense);
+  const auto t3 = clk::now();
+  r.wall_s = std::chrono::duration<double>(t3 - t1).count();
+  const double n = static_cast<double>(w->state().size());
+  r.particle_steps_per_s = n * steps / r.wall_s;
+  r.dense_particle_steps_per_s = dense > 0 ? n * dense / std::chrono::duration<double>(t3 - t2).count() : 0;
+  r.contacts_per_particle = w->contactsPerParticle();
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  r.peak_rss_mb = ru.ru_maxrss / 1024.0;
+  r.particles = static_cast<int>(n);
+  r.steps = steps;
+  r.threads = p.world.threads;
+  r.dt_s = w->dt();
+  r.profile = w->profile();
+  return r;
+}
+
+}  // namespace interlock::studies

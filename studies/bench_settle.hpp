@@ -1,0 +1,21 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+#include <string>
+
+#include "bed/scenes.hpp"
+
+namespace interlock::studies {
+
+/// `interlock bench settle`: the settling benchmark, as one JSON line.
+struct SettleBenchResult {
+  double wall_s = 0, particle_steps_per_s = 0, peak_rss_mb = 0, contacts_per_particle = 0;
+  double dense_particle_steps_per_s = 0;  ///< over the last fifth of the steps (settled bed)
+  double setup_s = 0, dt_s = 0;
+  int particles = 0, steps = 0, threads = 0;
+  std::string shape;
+  World::Profile profile;
+  std::string json() const;
+};
+SettleBenchResult runSettleBench(const scenes::SettleBoxParams& p, int steps);
+
+}  // namespace interlock::studies

@@ -226,3 +226,25 @@ TEST(InstabilityGuard, TooLargeTimeStepStopsWithStepParticleAndAdvice) {
     EXPECT_NE(m.find("dt = "), std::string::npos) << m;
   }
 }
+
+TEST(HertzRadius, RestingCubeSinksAsAHertzContactOfItsVolumeEquivalentRadius) {
+  // interlock's choice for polyhedra (as EDEM's polyhedral Hertz-Mindlin): R = volume-equivalent
+  // radius. Static balance m g = 4/3 E* sqrt(R) delta^1.5 then fixes the resting overlap.
+  World w;
+  laws::Material m = rubberish(0.5, 0.2);
+  m.E_Pa = 1e8;
+  laws::Material rigid = m;
+  rigid.E_Pa = 1e30;
+  const int mi = w.addMaterial(m), wi = w.addMaterial(rigid);
+  const auto cube = ConvexPolyhedron::box(Vec3(0.004, 0.004, 0.004));
+  const int s = w.addShape(cube);
+  Pose X;
+  X.position_m = Vec3(0, 0, 0.002);
+  w.addParticle(s, mi, X);
+  w.addPlane(floorAt(0, wi));
+  for (int k = 0; k < 40000; ++k) w.step();
+  const double R = cube.volumeEquivalentRadius(), mass = w.state().mass[0];
+  const double Estar = m.E_Pa / (1 - m.nu * m.nu);
+  const double delta = std::pow(3 * mass * 9.81 / (4 * Estar * std::sqrt(R)), 2.0 / 3.0);
+  EXPECT_NEAR(0.002 - w.state().x[0].z(), delta, 0.01 * delta);
+}

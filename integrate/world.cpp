@@ -382,9 +382,10 @@ void World::computeForces() {
 #pragma omp parallel for schedule(dynamic, 256) num_threads(cfg_.threads)
   for (int k = 0; k < np; ++k) {
     const Pair& p = I.pairs[k];
-    ForceOut sum{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+    // Most listed pairs are not in contact (the skin): touch their memory as little as possible.
     HistSlot* hs = I.hist.data() + p.hist_off;
-    for (int c = 0; c < p.cap; ++c) hs[c].touched = false;
+    for (int c = 0; c < p.cap; ++c)
+      if (hs[c].key >= 0) hs[c].touched = false;
     Manifold m;
     Status st = Status::Ok;
     const ShapeRef& ra = refs_[s_.shape[p.i]];
@@ -403,6 +404,7 @@ void World::computeForces() {
     }
     double worst = st == Status::Ok ? 0.0 : kInf;  // a failed query stops the run (guard)
     if (m.n > 0) {
+      ForceOut sum{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
       const Kin A = kin(p.i), B = kin(p.j);
       const auto& pp = I.params(s_.material[p.i], s_.material[p.j]);
       const double Ri = s_.hertz_r[p.i], Rj = s_.hertz_r[p.j];
@@ -421,10 +423,10 @@ void World::computeForces() {
         sum.tau_B += f.tau_B;
         worst = std::max(worst, m.c[c].depth_m / std::min(s_.bound_r[p.i], s_.bound_r[p.j]));
       }
+      I.pair_out[k] = sum;
     }
     for (int c = 0; c < p.cap; ++c)
-      if (!hs[c].touched) hs[c] = HistSlot{};  // the contact ended: its history goes
-    I.pair_out[k] = sum;
+      if (hs[c].key >= 0 && !hs[c].touched) hs[c] = HistSlot{};  // the contact ended: its history goes
     I.pair_contacts[k] = m.n;
     I.pair_overlap[k] = worst;
   }
@@ -447,6 +449,7 @@ void World::computeForces() {
     Vec3 fi = s_.mass[i] * cfg_.gravity, ti = Vec3::Zero();
     for (int a = I.adj_off[i]; a < I.adj_off[i + 1]; ++a) {
       const int k = I.adj[a] >> 1;
+      if (I.pair_contacts[k] == 0) continue;  // pair_out holds stale values for such pairs
       const ForceOut& o = I.pair_out[k];
       if (I.adj[a] & 1) {
         fi += o.F_B;

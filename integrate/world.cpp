@@ -54,6 +54,17 @@ struct ForceOut {
   Vec3 F_B, tau_A, tau_B;
 };
 
+// What the pair loop reads of a particle, packed into one record (two cache lines) and rebuilt
+// each force evaluation: the SoA arrays would cost a cache line each per neighbour visit.
+struct alignas(64) Hot {
+  Vec3 x, v, w;     // position, velocity, angular velocity (world)
+  double m, I;      // mass, mean principal inertia
+  double hertz_r, bound_r;
+  int material;
+  ShapeKind kind;
+  double sphere_r;  // radius when kind == Sphere
+};
+
 ForceOut contactForce(const Contact& c, const Kin& A, const Kin& B, double R,
                       const laws::PairParams& pp, const ContactModel& model, double dt,
                       laws::TangentialMindlin::History& ht, laws::RollingEPSD::History& hr) {
@@ -117,6 +128,7 @@ struct World::Impl {
   std::vector<WallSlot> wall;
   std::vector<laws::PairParams> pp;  // material pair table
   std::vector<double> wall_worst;
+  std::vector<Hot> hot;
   std::vector<int> wall_used;  // wall contacts per particle this step
   int nmat = 0;
   std::vector<std::pair<Vec3, Vec3>> mesh_aabb;  // mesh frame
@@ -374,8 +386,24 @@ void World::computeForces() {
   Impl& I = *impl_;
   const int n = static_cast<int>(s_.size());
   const double dt = dt_;
+  I.hot.resize(n);
+#pragma omp parallel for schedule(static) num_threads(cfg_.threads)
+  for (int i = 0; i < n; ++i) {
+    Hot& h = I.hot[i];
+    h.x = s_.x[i];
+    h.v = s_.v[i];
+    h.w = s_.omega(i);
+    h.m = s_.mass[i];
+    h.I = s_.inertia_mean[i];
+    h.hertz_r = s_.hertz_r[i];
+    h.bound_r = s_.bound_r[i];
+    h.material = s_.material[i];
+    h.kind = refs_[s_.shape[i]].kind;
+    h.sphere_r = h.kind == ShapeKind::Sphere ? refs_[s_.shape[i]].as<Sphere>().radius_m : 0.0;
+  }
   auto kin = [&](int i) {
-    return Kin{s_.x[i], s_.v[i], s_.omega(i), s_.mass[i], s_.inertia_mean[i]};
+    const Hot& h = I.hot[i];
+    return Kin{h.x, h.v, h.w, h.m, h.I};
   };
   const int np = static_cast<int>(I.pairs.size());
   const double tp0 = omp_get_wtime();
@@ -388,26 +416,25 @@ void World::computeForces() {
       if (hs[c].key >= 0) hs[c].touched = false;
     Manifold m;
     Status st = Status::Ok;
-    const ShapeRef& ra = refs_[s_.shape[p.i]];
-    const ShapeRef& rb = refs_[s_.shape[p.j]];
-    if (ra.kind == ShapeKind::Sphere && rb.kind == ShapeKind::Sphere && cfg_.narrowphase.analytic) {
+    const Hot& hi = I.hot[p.i];
+    const Hot& hj = I.hot[p.j];
+    if (hi.kind == ShapeKind::Sphere && hj.kind == ShapeKind::Sphere && cfg_.narrowphase.analytic) {
       // Sphere pairs (most of a sphere bed): the table's analytic cell, called directly.
       Contact c;
       c.sub_a = c.sub_b = c.feature_b = 0;
-      if (analytic::sphereSphere(ra.as<Sphere>().radius_m, s_.x[p.i], rb.as<Sphere>().radius_m, s_.x[p.j], c))
-        m.push(c);
-      if (!s_.x[p.i].allFinite() || !s_.x[p.j].allFinite()) st = Status::NotFinite;
+      if (analytic::sphereSphere(hi.sphere_r, hi.x, hj.sphere_r, hj.x, c)) m.push(c);
+      if (!hi.x.allFinite() || !hj.x.allFinite()) st = Status::NotFinite;
     } else {
       NarrowphaseOptions opt = cfg_.narrowphase;
       opt.warm_dir = &I.warm[k];
-      st = collide(ra, poseOf(s_, p.i), rb, poseOf(s_, p.j), opt, m);
+      st = collide(refs_[s_.shape[p.i]], poseOf(s_, p.i), refs_[s_.shape[p.j]], poseOf(s_, p.j), opt, m);
     }
     double worst = st == Status::Ok ? 0.0 : kInf;  // a failed query stops the run (guard)
     if (m.n > 0) {
       ForceOut sum{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
       const Kin A = kin(p.i), B = kin(p.j);
-      const auto& pp = I.params(s_.material[p.i], s_.material[p.j]);
-      const double Ri = s_.hertz_r[p.i], Rj = s_.hertz_r[p.j];
+      const auto& pp = I.params(hi.material, hj.material);
+      const double Ri = hi.hertz_r, Rj = hj.hertz_r;
       const double R = Ri * Rj / (Ri + Rj);
       for (int c = 0; c < m.n; ++c) {
         const int key = m.c[c].sub_a * 3 + m.c[c].sub_b;
@@ -421,7 +448,7 @@ void World::computeForces() {
         sum.F_B += f.F_B;
         sum.tau_A += f.tau_A;
         sum.tau_B += f.tau_B;
-        worst = std::max(worst, m.c[c].depth_m / std::min(s_.bound_r[p.i], s_.bound_r[p.j]));
+        worst = std::max(worst, m.c[c].depth_m / std::min(hi.bound_r, hj.bound_r));
       }
       I.pair_out[k] = sum;
     }

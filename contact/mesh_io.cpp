@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "contact/mesh_io.hpp"
 
+#include "shapes/stl.hpp"
+
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -13,41 +15,7 @@ TriangleMesh readStlMesh(const std::string& path, const StlOptions& opt) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ShapeError(path + ": cannot open the STL file (check the path)");
   const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::vector<Vec3> corners;  // 3 per triangle, as read
-  const bool ascii = data.compare(0, 5, "solid") == 0 && data.find("facet") != std::string::npos &&
-                     data.find("vertex") != std::string::npos;
-  if (ascii) {
-    std::istringstream ss(data);
-    std::string line;
-    int no = 0;
-    while (std::getline(ss, line)) {
-      ++no;
-      std::istringstream ls(line);
-      std::string w;
-      ls >> w;
-      if (w != "vertex") continue;
-      double x, y, z;
-      if (!(ls >> x >> y >> z))
-        throw ShapeError(path + ":" + std::to_string(no) + ": 'vertex' needs three numbers");
-      corners.emplace_back(x, y, z);
-    }
-    if (corners.size() % 3)
-      throw ShapeError(path + ": ASCII STL has " + std::to_string(corners.size()) +
-                       " vertices, not a multiple of 3 (a facet is incomplete)");
-  } else {
-    if (data.size() < 84) throw ShapeError(path + ": binary STL shorter than its 84-byte header");
-    std::uint32_t n;
-    std::memcpy(&n, data.data() + 80, 4);
-    if (data.size() < 84 + 50ull * n)
-      throw ShapeError(path + ": binary STL truncated: header says " + std::to_string(n) +
-                       " triangles, the file holds " + std::to_string((data.size() - 84) / 50));
-    for (std::uint32_t t = 0; t < n; ++t)
-      for (int k = 0; k < 3; ++k) {
-        float f[3];
-        std::memcpy(f, data.data() + 84 + 50ull * t + 12 + 12 * k, 12);
-        corners.emplace_back(f[0], f[1], f[2]);
-      }
-  }
+  const std::vector<Vec3> corners = parseStlCorners(path, data);  // 3 per triangle
   if (corners.empty()) throw ShapeError(path + ": no triangles");
   // Weld by exact coordinates.
   std::map<std::array<double, 3>, int> index;

@@ -15,6 +15,7 @@
 
 #include "shapes/hull2d.hpp"
 #include "shapes/rng.hpp"
+#include "shapes/stl.hpp"
 
 namespace interlock {
 
@@ -319,32 +320,7 @@ ConvexPolyhedron readPolyhedronFile(const std::string& path, double scale) {
     pts.emplace_back(x, y, z);
   };
   if (ext == "stl") {
-    const bool ascii = data.compare(0, 5, "solid") == 0 && data.find("facet") != std::string::npos;
-    if (ascii) {
-      std::istringstream ss(data);
-      std::string line;
-      int no = 0;
-      while (std::getline(ss, line)) {
-        ++no;
-        std::istringstream ls(line);
-        std::string w;
-        ls >> w;
-        if (w == "vertex") parseLine(line, no, 1);
-      }
-    } else {
-      if (data.size() < 84) throw ShapeError(path + ": binary STL shorter than its 84-byte header");
-      std::uint32_t n;
-      std::memcpy(&n, data.data() + 80, 4);
-      if (data.size() < 84 + 50ull * n)
-        throw ShapeError(path + ": binary STL truncated: header says " + std::to_string(n) +
-                         " triangles but the file holds " + std::to_string((data.size() - 84) / 50));
-      for (std::uint32_t t = 0; t < n; ++t)
-        for (int k = 0; k < 3; ++k) {
-          float f[3];
-          std::memcpy(f, data.data() + 84 + 50 * t + 12 + 12 * k, 12);
-          pts.emplace_back(f[0], f[1], f[2]);
-        }
-    }
+    pts = parseStlCorners(path, data);
   } else if (ext == "obj") {
     std::istringstream ss(data);
     std::string line;

@@ -1,16 +1,6 @@
 # Runs `interlock table` on a copy of CONFIG in WORK: it must write CSV + JSON with the paper's
 # slips; then a config with a bad soil must fail naming the field and leave the CSV untouched.
-file(REMOVE_RECURSE ${WORK})
-file(MAKE_DIRECTORY ${WORK})
-get_filename_component(src_dir ${CONFIG} DIRECTORY)
-file(READ ${CONFIG} text)
-string(REPLACE "../../wheel/soils/" "${src_dir}/../../wheel/soils/" text "${text}")
-string(REPLACE "../../out/" "${WORK}/" text "${text}")
-file(WRITE ${WORK}/good.yaml "${text}")
-execute_process(COMMAND ${CMD} table ${WORK}/good.yaml RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "table failed: ${err}")
-endif()
+include(${CMAKE_CURRENT_LIST_DIR}/table_config_copy.cmake)
 file(READ ${WORK}/table_wong_reece.csv csv)
 if(NOT csv MATCHES "load_N,slip,dp_N" OR NOT csv MATCHES "\n110,0.99,")
   message(FATAL_ERROR "unexpected CSV: ${csv}")

@@ -45,21 +45,25 @@ std::unique_ptr<World> makeSettleBox(const SettleBoxParams& p) {
                      rng.uniform(-p.vmax_m_s, p.vmax_m_s));
         w->addParticle(shape, mat, X, v);
       }
+  addBoxWalls(*w, L, mat, true);
+  return w;
+}
+
+void addBoxWalls(World& w, const Vec3& L, int mat, bool lid) {
   auto wall = [&](const Vec3& at, const Vec3& inward, const char* name) {
     PlaneWall pw;
     pw.name = name;
     pw.X.position_m = at;
     pw.X.orientation = Quat::FromTwoVectors(Vec3::UnitZ(), inward);
     pw.material = mat;
-    w->addPlane(pw);
+    w.addPlane(pw);
   };
   wall(Vec3(0, 0, 0), Vec3::UnitZ(), "floor");
-  wall(Vec3(0, 0, L.z()), -Vec3::UnitZ(), "lid");
+  if (lid) wall(Vec3(0, 0, L.z()), -Vec3::UnitZ(), "lid");
   wall(Vec3(0, 0, 0), Vec3::UnitX(), "x0");
   wall(Vec3(L.x(), 0, 0), -Vec3::UnitX(), "x1");
   wall(Vec3(0, 0, 0), Vec3::UnitY(), "y0");
   wall(Vec3(0, L.y(), 0), -Vec3::UnitY(), "y1");
-  return w;
 }
 
 }  // namespace interlock::scenes

@@ -29,4 +29,7 @@ struct SettleBoxParams {
 };
 std::unique_ptr<World> makeSettleBox(const SettleBoxParams& p);
 
+/// Plane walls of the box [0, size]: floor, four sides and, if lid, a lid, all facing inward.
+void addBoxWalls(World& w, const Vec3& size_m, int material, bool lid);
+
 }  // namespace interlock::scenes

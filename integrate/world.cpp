@@ -133,6 +133,17 @@ struct World::Impl {
   int nmat = 0;
   std::vector<std::pair<Vec3, Vec3>> mesh_aabb;  // mesh frame
   const laws::PairParams& params(int a, int b) const { return pp[a * nmat + b]; }
+  void buildAdjacency(int n) {
+    adj_off.assign(n + 1, 0);
+    for (const auto& p : pairs) ++adj_off[p.i + 1], ++adj_off[p.j + 1];
+    for (int i = 0; i < n; ++i) adj_off[i + 1] += adj_off[i];
+    adj.resize(adj_off[n]);
+    std::vector<int> fill(adj_off.begin(), adj_off.end() - 1);
+    for (int k = 0; k < static_cast<int>(pairs.size()); ++k) {
+      adj[fill[pairs[k].i]++] = 2 * k;
+      adj[fill[pairs[k].j]++] = 2 * k + 1;
+    }
+  }
 };
 
 World::World(WorldConfig cfg) : cfg_(std::move(cfg)), impl_(std::make_unique<Impl>()) {
@@ -241,8 +252,7 @@ std::string World::timeStepReport() const {
   return os.str();
 }
 
-void World::ensureReady() {
-  if (ready_) return;
+void World::prepareTables() {
   if (materials_.empty()) throw std::logic_error("world: add a material first");
   Impl& I = *impl_;
   I.nmat = static_cast<int>(materials_.size());
@@ -262,6 +272,12 @@ void World::ensureReady() {
   I.wall_off.assign(s_.size() + 1, 0);
   for (size_t i = 0; i < s_.size(); ++i)
     I.wall_off[i + 1] = I.wall_off[i] + 4 * maxSub(refs_[s_.shape[i]].kind);
+}
+
+void World::ensureReady() {
+  if (ready_) return;
+  Impl& I = *impl_;
+  prepareTables();
   std::vector<WallSlot> old = std::move(I.wall);
   I.wall.assign(I.wall_off.back(), {});
   for (size_t k = 0; k < std::min(old.size(), I.wall.size()); ++k) I.wall[k] = old[k];
@@ -269,6 +285,19 @@ void World::ensureReady() {
   ready_ = true;
   rebuildNeighbours();
   computeForces();
+}
+
+void World::setMaterial(int idx, const laws::Material& m) {
+  if (idx < 0 || idx >= static_cast<int>(materials_.size()))
+    throw std::invalid_argument("setMaterial: unknown material index " + std::to_string(idx));
+  m.validate("world");
+  materials_[idx] = m;
+  Impl& I = *impl_;
+  if (ready_)
+    for (int a = 0; a < I.nmat; ++a) {
+      I.pp[a * I.nmat + idx] = laws::PairParams::mix(materials_[a], materials_[idx]);
+      I.pp[idx * I.nmat + a] = laws::PairParams::mix(materials_[idx], materials_[a]);
+    }
 }
 
 void World::rebuildNeighbours() {
@@ -368,17 +397,7 @@ void World::rebuildNeighbours() {
   I.x_at_build = s_.x;
   // Per-particle pair lists in pair order: the force sum then runs in parallel over particles
   // and still adds each particle's terms in one fixed order (bit-identical at any thread count).
-  I.adj_off.assign(n + 1, 0);
-  for (const auto& p : I.pairs) ++I.adj_off[p.i + 1], ++I.adj_off[p.j + 1];
-  for (int i = 0; i < n; ++i) I.adj_off[i + 1] += I.adj_off[i];
-  I.adj.resize(I.adj_off[n]);
-  {
-    std::vector<int> fill(I.adj_off.begin(), I.adj_off.end() - 1);
-    for (int k = 0; k < static_cast<int>(I.pairs.size()); ++k) {
-      I.adj[fill[I.pairs[k].i]++] = 2 * k;
-      I.adj[fill[I.pairs[k].j]++] = 2 * k + 1;
-    }
-  }
+  I.buildAdjacency(n);
   ++rebuilds_;
 }
 
@@ -722,6 +741,243 @@ std::uint64_t World::stateHash() const {
     mix(s_.L[i].data(), 24);
   }
   return h;
+}
+
+
+std::vector<int> World::contactCounts() const {
+  const Impl& I = *impl_;
+  std::vector<int> c(s_.size(), 0);
+  for (size_t k = 0; k < I.pairs.size(); ++k)
+    if (I.pair_contacts[k] > 0) ++c[I.pairs[k].i], ++c[I.pairs[k].j];
+  return c;
+}
+
+std::vector<double> World::contactForceMagnitudes() const {
+  const Impl& I = *impl_;
+  std::vector<double> f(s_.size(), 0.0);
+  for (size_t k = 0; k < I.pairs.size(); ++k)
+    if (I.pair_contacts[k] > 0) {
+      const double m = I.pair_out[k].F_B.norm();
+      f[I.pairs[k].i] += m, f[I.pairs[k].j] += m;
+    }
+  for (size_t i = 0; i < s_.size() && !I.wall_off.empty(); ++i)
+    for (int e = I.wall_off[i]; e < I.wall_off[i + 1]; ++e)
+      if (I.wall[e].wall >= 0) f[i] += I.wall[e].F.norm();
+  return f;
+}
+
+namespace {
+constexpr std::uint32_t kStateVersion = 1;
+
+void writeMaterial(binio::Writer& w, const laws::Material& m) {
+  w.str(m.name);
+  for (double v : {m.E_Pa, m.nu, m.density_kgm3, m.restitution, m.friction, m.rolling_friction,
+                   m.rolling_damping, m.cohesion_Jm3})
+    w.pod(v);
+}
+laws::Material readMaterial(binio::Reader& r) {
+  laws::Material m;
+  m.name = r.str();
+  for (double* v : {&m.E_Pa, &m.nu, &m.density_kgm3, &m.restitution, &m.friction, &m.rolling_friction,
+                    &m.rolling_damping, &m.cohesion_Jm3})
+    *v = r.pod<double>();
+  return m;
+}
+void writePose(binio::Writer& w, const Pose& X) {
+  w.vec3(X.position_m);
+  w.quat(X.orientation);
+}
+Pose readPose(binio::Reader& r) {
+  Pose X;
+  X.position_m = r.vec3();
+  X.orientation = r.quat();
+  return X;
+}
+}  // namespace
+
+void World::save(binio::Writer& w) const {
+  const_cast<World*>(this)->ensureReady();  // a saved world always carries its forces and list
+  const Impl& I = *impl_;
+  w.pod(kStateVersion);
+  // configuration
+  w.vec3(cfg_.gravity);
+  w.pod(cfg_.dt), w.pod(cfg_.dt_safety), w.pod(cfg_.skin_fraction);
+  w.pod(static_cast<int>(cfg_.model.normal)), w.pod(cfg_.model.linear_collision_time_s), w.pod(cfg_.model.kt_over_kn);
+  w.pod(static_cast<int>(cfg_.narrowphase.backend)), w.pod(cfg_.narrowphase.analytic), w.pod(cfg_.narrowphase.rel_tol);
+  w.pod(cfg_.max_overlap_fraction), w.pod(cfg_.max_speed_m_s);
+  // shapes
+  w.pod<std::uint64_t>(shapes_.size());
+  for (const auto& sh : shapes_) {
+    w.pod(static_cast<int>(sh.kind()));
+    switch (sh.kind()) {
+      case ShapeKind::Sphere: w.pod(std::get<Sphere>(sh.v).radius_m); break;
+      case ShapeKind::TriSphere: {
+        const auto& t = std::get<TriSphere>(sh.v);
+        w.pod(t.subRadius()), w.pod(t.spacing());
+        break;
+      }
+      case ShapeKind::Polyhedron: std::get<ConvexPolyhedron>(sh.v).serialize(w); break;
+      default: throw std::logic_error("save: walls are not particle shapes");
+    }
+  }
+  w.pod<std::uint64_t>(materials_.size());
+  for (const auto& m : materials_) writeMaterial(w, m);
+  w.pod<std::uint64_t>(planes_.size());
+  for (const auto& p : planes_) {
+    w.str(p.name), writePose(w, p.X), w.vec3(p.velocity), w.pod(p.material);
+  }
+  w.pod<std::uint64_t>(meshes_.size());
+  for (const auto& m : meshes_) {
+    w.str(m.name), w.vec3s(m.mesh->vertices()), w.podVec(m.mesh->triangles());
+    writePose(w, m.X), w.vec3(m.velocity), w.vec3(m.omega), w.pod(m.material), w.pod(m.options.merge_angle_deg);
+  }
+  // particles
+  w.vec3s(s_.x), w.quats(s_.q), w.vec3s(s_.v), w.vec3s(s_.L), w.vec3s(s_.f), w.vec3s(s_.tau);
+  w.podVec(s_.shape), w.podVec(s_.material);
+  // run state
+  w.pod(dt_), w.pod(t_), w.pod(steps_), w.pod(rebuilds_);
+  w.podVec(I.pairs);
+  w.pod<std::uint64_t>(I.hist.size());
+  for (const auto& h : I.hist) w.pod(h.key), w.pod(h.touched), w.vec3(h.ht.xi), w.vec3(h.hr.M_spring);
+  w.vec3s(I.warm), w.vec3s(I.x_at_build);
+  w.pod<std::uint64_t>(I.wall.size());
+  for (const auto& e : I.wall) {
+    w.pod(e.wall), w.pod(e.sub_a), w.pod(e.touched), w.vec3(e.normal), w.vec3(e.F), w.vec3(e.point);
+    w.vec3(e.ht.xi), w.vec3(e.hr.M_spring);
+  }
+  // last step's pair forces (diagnostics after a reload: coordination, force pictures)
+  w.podVec(I.pair_contacts);
+  w.pod<std::uint64_t>(I.pair_out.size());
+  for (const auto& o : I.pair_out) w.vec3(o.F_B), w.vec3(o.tau_A), w.vec3(o.tau_B);
+  w.pod(max_overlap_frac_);
+  w.pod(worst_particle_);
+}
+
+std::unique_ptr<World> World::load(binio::Reader& r, int threads) {
+  r.section("world state");
+  const auto ver = r.pod<std::uint32_t>();
+  if (ver != kStateVersion)
+    r.fail("world state version " + std::to_string(ver) + ", this build reads version " +
+           std::to_string(kStateVersion) + "; re-create the file with this build");
+  WorldConfig cfg;
+  r.section("configuration");
+  cfg.gravity = r.vec3();
+  cfg.dt = r.pod<double>(), cfg.dt_safety = r.pod<double>(), cfg.skin_fraction = r.pod<double>();
+  const int nm = r.pod<int>();
+  if (nm < 0 || nm > 1) r.fail("unknown normal model");
+  cfg.model.normal = static_cast<NormalModel>(nm);
+  cfg.model.linear_collision_time_s = r.pod<double>(), cfg.model.kt_over_kn = r.pod<double>();
+  const int be = r.pod<int>();
+  if (be < 0 || be >= static_cast<int>(Backend::Count)) r.fail("unknown narrowphase backend");
+  cfg.narrowphase.backend = static_cast<Backend>(be);
+  cfg.narrowphase.analytic = r.pod<bool>(), cfg.narrowphase.rel_tol = r.pod<double>();
+  cfg.max_overlap_fraction = r.pod<double>(), cfg.max_speed_m_s = r.pod<double>();
+  cfg.threads = threads;
+  auto W = std::make_unique<World>(cfg);
+  r.section("shapes");
+  const auto ns = r.pod<std::uint64_t>();
+  for (std::uint64_t k = 0; k < ns; ++k) {
+    const int kind = r.pod<int>();
+    if (kind == static_cast<int>(ShapeKind::Sphere)) {
+      const double rad = r.pod<double>();
+      if (!(rad > 0)) r.fail("sphere radius is not positive");
+      W->addShape(Sphere(rad));
+    } else if (kind == static_cast<int>(ShapeKind::TriSphere)) {
+      const double sr = r.pod<double>(), sp = r.pod<double>();
+      if (!(sr > 0 && sp > 0)) r.fail("tri-sphere radius or spacing is not positive");
+      W->addShape(TriSphere(sr, sp));
+    } else if (kind == static_cast<int>(ShapeKind::Polyhedron)) {
+      W->addShape(ConvexPolyhedron::deserialize(r));
+    } else {
+      r.fail("unknown shape kind " + std::to_string(kind));
+    }
+  }
+  r.section("materials");
+  const auto nmat = r.pod<std::uint64_t>();
+  for (std::uint64_t k = 0; k < nmat; ++k) {
+    const auto m = readMaterial(r);
+    try {
+      W->addMaterial(m);
+    } catch (const std::exception& e) {
+      r.fail(std::string("material is invalid: ") + e.what());
+    }
+  }
+  r.section("walls");
+  const auto npl = r.pod<std::uint64_t>();
+  for (std::uint64_t k = 0; k < npl; ++k) {
+    PlaneWall p;
+    p.name = r.str(), p.X = readPose(r), p.velocity = r.vec3(), p.material = r.pod<int>();
+    W->addPlane(p);
+  }
+  const auto nme = r.pod<std::uint64_t>();
+  for (std::uint64_t k = 0; k < nme; ++k) {
+    MeshWall m;
+    m.name = r.str();
+    auto verts = r.vec3s();
+    auto tris = r.podVec<std::array<int, 3>>();
+    for (const auto& t : tris)
+      for (int v : t)
+        if (v < 0 || v >= static_cast<int>(verts.size())) r.fail("mesh triangle index out of range");
+    m.mesh = std::make_shared<TriangleMesh>(std::move(verts), std::move(tris), m.name);
+    m.X = readPose(r), m.velocity = r.vec3(), m.omega = r.vec3(), m.material = r.pod<int>();
+    m.options.merge_angle_deg = r.pod<double>();
+    W->addMesh(m);
+  }
+  r.section("particles");
+  const auto x = r.vec3s();
+  const auto q = r.quats();
+  const auto v = r.vec3s(), L = r.vec3s(), f = r.vec3s(), tau = r.vec3s();
+  const auto shape = r.podVec<int>(), mat = r.podVec<int>();
+  const size_t n = x.size();
+  if (q.size() != n || v.size() != n || L.size() != n || f.size() != n || tau.size() != n ||
+      shape.size() != n || mat.size() != n)
+    r.fail("particle arrays have different lengths");
+  for (size_t i = 0; i < n; ++i) {
+    if (shape[i] < 0 || shape[i] >= static_cast<int>(ns) || mat[i] < 0 || mat[i] >= static_cast<int>(nmat))
+      r.fail("particle " + std::to_string(i) + " refers to an unknown shape or material");
+    Pose X;
+    X.position_m = x[i];
+    X.orientation = q[i];
+    W->addParticle(shape[i], mat[i], X, v[i]);
+  }
+  // Bit for bit: the stored orientation (addParticle normalises), L, forces and torques.
+  W->s_.q = q, W->s_.L = L, W->s_.f = f, W->s_.tau = tau;
+  r.section("run state");
+  W->dt_ = r.pod<double>(), W->t_ = r.pod<double>(), W->steps_ = r.pod<long>(), W->rebuilds_ = r.pod<int>();
+  Impl& I = *W->impl_;
+  I.pairs = r.podVec<Pair>();
+  I.hist.resize(r.count(32));
+  for (auto& h : I.hist) h.key = r.pod<int>(), h.touched = r.pod<bool>(), h.ht.xi = r.vec3(), h.hr.M_spring = r.vec3();
+  I.warm = r.vec3s();
+  I.x_at_build = r.vec3s();
+  I.wall.resize(r.count(64));
+  for (auto& e : I.wall) {
+    e.wall = r.pod<int>(), e.sub_a = r.pod<int>(), e.touched = r.pod<bool>();
+    e.normal = r.vec3(), e.F = r.vec3(), e.point = r.vec3(), e.ht.xi = r.vec3(), e.hr.M_spring = r.vec3();
+  }
+  I.pair_contacts = r.podVec<int>();
+  I.pair_out.resize(r.count(72));
+  for (auto& o : I.pair_out) o.F_B = r.vec3(), o.tau_A = r.vec3(), o.tau_B = r.vec3();
+  W->max_overlap_frac_ = r.pod<double>();
+  W->worst_particle_ = r.pod<int>();
+  W->prepareTables();
+  size_t hist_need = 0;
+  bool ok = I.warm.size() == I.pairs.size() && I.x_at_build.size() == n &&
+            I.wall.size() == static_cast<size_t>(I.wall_off.back()) && W->dt_ > 0;
+  for (const auto& p : I.pairs) {
+    ok = ok && p.i >= 0 && p.j > p.i && p.j < static_cast<int>(n) && p.hist_off == static_cast<int>(hist_need);
+    hist_need += p.cap;
+  }
+  if (!ok || hist_need != I.hist.size()) r.fail("neighbour list or contact history is inconsistent (damaged file)");
+  double rmax = 0;
+  for (double b : W->s_.bound_r) rmax = std::max(rmax, b);
+  I.skin = W->cfg_.skin_fraction * rmax;
+  if (I.pair_contacts.size() != I.pairs.size() || I.pair_out.size() != I.pairs.size())
+    r.fail("pair force arrays are inconsistent (damaged file)");
+  I.pair_overlap.assign(I.pairs.size(), 0.0);
+  I.buildAdjacency(static_cast<int>(n));
+  W->ready_ = true;
+  return W;
 }
 
 }  // namespace interlock

@@ -14,6 +14,7 @@
 #include "contact/laws.hpp"
 #include "contact/mesh.hpp"
 #include "integrate/state.hpp"
+#include "shapes/binio.hpp"
 
 namespace interlock {
 
@@ -77,6 +78,14 @@ class World {
                   const Vec3& omega = Vec3::Zero());
   int addPlane(PlaneWall w);
   int addMesh(MeshWall w);
+  /// Replace material `idx` (e.g. lower one layer's friction while a bed settles). Takes effect
+  /// at the next step; contacts and their histories are kept.
+  void setMaterial(int idx, const laws::Material& m);
+  const laws::Material& material(int idx) const { return materials_[idx]; }
+  int numMaterials() const { return static_cast<int>(materials_.size()); }
+  int numShapes() const { return static_cast<int>(shapes_.size()); }
+  int numPlanes() const { return static_cast<int>(planes_.size()); }
+  int numMeshes() const { return static_cast<int>(meshes_.size()); }
 
   /// Smallest Rayleigh time over the particles [s] and the step it implies.
   double minRayleighTime() const;
@@ -95,6 +104,8 @@ class World {
   const AnyShape& shape(int i) const { return shapes_[i]; }
   PlaneWall& plane(int i) { return planes_[i]; }
   MeshWall& mesh(int i) { return meshes_[i]; }
+  const PlaneWall& plane(int i) const { return planes_[i]; }
+  const MeshWall& mesh(int i) const { return meshes_[i]; }
   const WallLoad& planeLoad(int i) const { return plane_load_[i]; }
   const WallLoad& meshLoad(int i) const { return mesh_load_[i]; }
   const WorldConfig& config() const { return cfg_; }
@@ -105,6 +116,10 @@ class World {
   Vec3 linearMomentum() const;
   Vec3 angularMomentum() const;    ///< about the origin
   double contactsPerParticle() const;
+  /// Grain-grain contacts (sub-contacts counted once per touching pair) of each particle.
+  std::vector<int> contactCounts() const;
+  /// Sum of the contact force magnitudes on each particle [N] (grains and walls), last step.
+  std::vector<double> contactForceMagnitudes() const;
   double maxOverlapFraction() const { return max_overlap_frac_; }
   int neighbourRebuilds() const { return rebuilds_; }
   /// Wall-clock seconds spent per phase since construction: integrate, neighbours, pairs,
@@ -116,9 +131,16 @@ class World {
   /// Order-dependent hash of positions, orientations and velocities (bit-level determinism).
   std::uint64_t stateHash() const;
 
+  /// Everything needed to continue the run bit for bit: configuration (not the thread count),
+  /// shapes, materials, walls, particle state, forces, neighbour list and contact histories.
+  void save(binio::Writer& w) const;
+  /// Inverse of save; throws binio::FormatError naming `r`'s source on damaged data.
+  static std::unique_ptr<World> load(binio::Reader& r, int threads = 1);
+
  private:
   struct Impl;
   void ensureReady();
+  void prepareTables();
   void computeForces();
   void rebuildNeighbours();
   void guard();

@@ -388,3 +388,46 @@ ConvexPolyhedron generateAngularGrain(const AngularGrainParams& p) {
 }
 
 }  // namespace interlock
+
+namespace interlock {
+
+void ConvexPolyhedron::serialize(binio::Writer& w) const {
+  w.vec3s(vertices_);
+  w.podVec(face_start_);
+  w.podVec(face_index_);
+  w.vec3s(face_normals_);
+  w.podVec(face_offsets_);
+  w.podVec(edges_);
+  w.pod(bounding_radius_);
+  w.pod(unit_.volume_m3), w.pod(unit_.mass_kg), w.vec3(unit_.com_m), w.mat3(unit_.inertia_kgm2);
+  w.mat3(unit_.principal_axes), w.vec3(unit_.principal_moments_kgm2);
+  w.vec3(input_from_body_.position_m);
+  w.quat(input_from_body_.orientation);
+}
+
+ConvexPolyhedron ConvexPolyhedron::deserialize(binio::Reader& r) {
+  ConvexPolyhedron P;
+  P.vertices_ = r.vec3s();
+  P.face_start_ = r.podVec<int>();
+  P.face_index_ = r.podVec<int>();
+  P.face_normals_ = r.vec3s();
+  P.face_offsets_ = r.podVec<double>();
+  P.edges_ = r.podVec<std::array<int, 2>>();
+  P.bounding_radius_ = r.pod<double>();
+  P.unit_.volume_m3 = r.pod<double>(), P.unit_.mass_kg = r.pod<double>(), P.unit_.com_m = r.vec3();
+  P.unit_.inertia_kgm2 = r.mat3(), P.unit_.principal_axes = r.mat3();
+  P.unit_.principal_moments_kgm2 = r.vec3();
+  P.input_from_body_.position_m = r.vec3();
+  P.input_from_body_.orientation = r.quat();
+  // Structural consistency, so a damaged file cannot index out of range later.
+  const int nv = static_cast<int>(P.vertices_.size()), nf = static_cast<int>(P.face_normals_.size());
+  bool ok = nv >= 4 && nf >= 4 && P.face_start_.size() == static_cast<size_t>(nf) + 1 &&
+            P.face_offsets_.size() == static_cast<size_t>(nf) && P.face_start_.front() == 0 &&
+            P.face_start_.back() == static_cast<int>(P.face_index_.size()) && P.bounding_radius_ > 0;
+  for (int k : P.face_index_) ok = ok && k >= 0 && k < nv;
+  for (const auto& e : P.edges_) ok = ok && e[0] >= 0 && e[0] < nv && e[1] >= 0 && e[1] < nv;
+  if (!ok) r.fail("polyhedron record is inconsistent (damaged file)");
+  return P;
+}
+
+}  // namespace interlock

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "shapes/binio.hpp"
 #include "shapes/types.hpp"
 
 namespace interlock {
@@ -51,6 +52,9 @@ class ConvexPolyhedron {
   const Pose& inputFromBody() const { return input_from_body_; }
   /// True if the point (body frame) is inside or on the boundary (within tol metres).
   bool contains(const Vec3& p_B, double tol_m = 0) const;
+  /// Every field bit for bit (checkpoints): a reloaded grain is the same grain, not a re-hull.
+  void serialize(binio::Writer& w) const;
+  static ConvexPolyhedron deserialize(binio::Reader& r);
 
  private:
   std::vector<Vec3> vertices_;

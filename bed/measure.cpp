@@ -71,6 +71,44 @@ double grainTop(const World& w, int i) {
   }
 }
 
+double grainTopAt(const World& w, int i, double x, double y) {
+  const auto& s = w.state();
+  const AnyShape& sh = shapeOf(w, i);
+  constexpr double kMiss = -std::numeric_limits<double>::infinity();
+  auto cap = [&](const Vec3& c, double r) {
+    const double rho2 = (x - c.x()) * (x - c.x()) + (y - c.y()) * (y - c.y());
+    return rho2 <= r * r ? c.z() + std::sqrt(r * r - rho2) : kMiss;
+  };
+  switch (sh.kind()) {
+    case ShapeKind::Sphere: return cap(s.x[i], std::get<Sphere>(sh.v).radius_m);
+    case ShapeKind::TriSphere: {
+      const auto& t = std::get<TriSphere>(sh.v);
+      double top = kMiss;
+      for (int k = 0; k < 3; ++k) top = std::max(top, cap(s.x[i] + s.q[i] * t.subCentre(k), t.subRadius()));
+      return top;
+    }
+    case ShapeKind::Polyhedron: {
+      // Line p(t) = (x, y, t) in the body frame: clip t against every face half-space.
+      const auto& P = std::get<ConvexPolyhedron>(sh.v);
+      const Quat qi = s.q[i].conjugate();
+      const Vec3 p0 = qi * (Vec3(x, y, 0) - s.x[i]), u = qi * Vec3::UnitZ();
+      double tlo = -std::numeric_limits<double>::infinity(), thi = std::numeric_limits<double>::infinity();
+      for (int f = 0; f < P.numFaces(); ++f) {
+        const double a = P.faceNormals()[f].dot(u), b = P.faceOffsets()[f] - P.faceNormals()[f].dot(p0);
+        if (std::abs(a) < 1e-15) {
+          if (b < 0) return kMiss;
+        } else if (a > 0) {
+          thi = std::min(thi, b / a);
+        } else {
+          tlo = std::max(tlo, b / a);
+        }
+      }
+      return tlo <= thi ? thi : kMiss;
+    }
+    default: return kMiss;
+  }
+}
+
 double packingByCentres(const World& w, const Box3& win) {
   const auto& s = w.state();
   double solid = 0;
@@ -191,12 +229,18 @@ double HeightMap::meanIn(double xa, double xb, double ya, double yb) const {
 HeightMap heightMap(const World& w, double x0, double x1, double y0, double y1, int nx, int ny) {
   HeightMap H{x0, x1, y0, y1, nx, ny, std::vector<double>(static_cast<size_t>(nx) * ny, -std::numeric_limits<double>::infinity())};
   const auto& s = w.state();
+  const double cx = (x1 - x0) / nx, cy = (y1 - y0) / ny;
   for (int i = 0; i < static_cast<int>(s.size()); ++i) {
-    const int ix = static_cast<int>(std::floor((s.x[i].x() - x0) / (x1 - x0) * nx));
-    const int iy = static_cast<int>(std::floor((s.x[i].y() - y0) / (y1 - y0) * ny));
-    if (ix < 0 || iy < 0 || ix >= nx || iy >= ny) continue;
-    double& z = H.z[iy * nx + ix];
-    z = std::max(z, grainTop(w, i));
+    const double r = s.bound_r[i];
+    const int ix0 = std::max(0, static_cast<int>(std::floor((s.x[i].x() - r - x0) / cx - 0.5)));
+    const int ix1 = std::min(nx - 1, static_cast<int>(std::ceil((s.x[i].x() + r - x0) / cx - 0.5)));
+    const int iy0 = std::max(0, static_cast<int>(std::floor((s.x[i].y() - r - y0) / cy - 0.5)));
+    const int iy1 = std::min(ny - 1, static_cast<int>(std::ceil((s.x[i].y() + r - y0) / cy - 0.5)));
+    for (int iy = iy0; iy <= iy1; ++iy)
+      for (int ix = ix0; ix <= ix1; ++ix) {
+        double& z = H.z[iy * nx + ix];
+        z = std::max(z, grainTopAt(w, i, x0 + (ix + 0.5) * cx, y0 + (iy + 0.5) * cy));
+      }
   }
   // Fill empty cells from filled neighbours (cells finer than a grain are often empty).
   for (int pass = 0; pass < nx + ny; ++pass) {

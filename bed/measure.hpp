@@ -32,6 +32,8 @@ double grainEquivalentDiameter(const World& w, int i);
 bool grainContains(const World& w, int i, const Vec3& p_W);
 /// Highest point of particle i (its support in +z) [m].
 double grainTop(const World& w, int i);
+/// Highest point of particle i on the vertical line through (x, y); -infinity if it misses.
+double grainTopAt(const World& w, int i, double x, double y);
 
 /// Finds the grain containing a point: grains binned by centre on a grid over a region.
 class GrainLocator {
@@ -59,9 +61,10 @@ struct ProfileBin {
 /// Packing by sampling in `bins` horizontal slabs of the region.
 std::vector<ProfileBin> packingProfile(const World& w, const Box3& region, int bins, double spacing_m);
 
-/// Surface height map: the top of the highest grain whose centre lies in each cell of an
-/// nx x ny grid over [x0, x1] x [y0, y1]; empty cells take the mean of their filled neighbours
-/// (repeated until all are filled); all-NaN if there are no grains.
+/// Surface height map on an nx x ny grid over [x0, x1] x [y0, y1]: at each cell centre, the
+/// highest point of any grain on the vertical line through it (exact: sphere caps, tri-sphere
+/// sub-spheres, polyhedron faces). Cells no grain covers (holes) take the mean of their filled
+/// neighbours, repeated until all are filled; all-NaN if there are no grains.
 struct HeightMap {
   double x0, x1, y0, y1;
   int nx, ny;

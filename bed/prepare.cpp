@@ -74,9 +74,10 @@ void BedSpec::validate(const std::string& where) const {
   };
   need(length_m > 4 * d && width_m > 4 * d, "the box must be at least 4 grain sizes long and wide");
   need(layers >= 1 && layers <= 50, "layers must be in [1, 50]");
-  need(depth_m / layers >= 2.5 * d,
-       "layer thickness depth/layers = " + std::to_string(depth_m / layers) + " m is below 2.5 grain sizes (" +
-           std::to_string(2.5 * d) + " m): use fewer layers or a deeper bed");
+  // A layer's window is its thickness less one grain size at the rough top: keep >= 1 d of bulk.
+  need(depth_m / layers >= 2 * d,
+       "layer thickness depth/layers = " + std::to_string(depth_m / layers) + " m is below 2 grain sizes (" +
+           std::to_string(2 * d) + " m): use fewer layers or a deeper bed");
   need(target_packing > 0.3 && target_packing < 0.74, "target_packing must be in (0.3, 0.74)");
   need(tolerance > 0 && tolerance < 0.1, "tolerance must be in (0, 0.1)");
   need(settle_friction >= 0 && min_friction >= 0 && min_friction <= settle_friction,
@@ -328,11 +329,23 @@ std::unique_ptr<World> prepareBed(const BedSpec& spec, BedReport& rep, const Pro
           if (std::abs(phi - target) < best_err) best_err = std::abs(phi - target), best_phi = phi, best_mu = mu, best_zhi = zh, best = std::move(t);
           return phi;
         };
-        phi_lo = trial(mu_lo);
-        if (phi_lo < target - tol) {
+        // First trial at a third of the settling friction (Fig. 3: most of the packing range lies
+        // below it); the lowest friction, whose frictionless settling is the slowest to come to
+        // rest, is tried only when that is still too loose.
+        const double mu1 = std::max(spec.min_friction, spec.settle_friction / 3);
+        double phi1 = trial(mu1);
+        bool bracketed = phi1 >= target - tol;
+        if (bracketed) {
+          mu_lo = mu1, phi_lo = phi1;
+        } else if (mu1 > spec.min_friction && L.trials < spec.max_trials) {
+          mu_hi = mu1, phi_hi = phi1;
+          phi_lo = trial(mu_lo);
+          bracketed = phi_lo >= target - tol;
+        }
+        if (!bracketed) {
           std::ostringstream os;
-          os << "reached only " << phi_lo << " at the lowest friction " << mu_lo
-             << "; lower min_friction, add layers of smaller thickness, or lower the target";
+          os << "reached only " << best_phi << " (lowest friction tried " << (L.trials > 1 ? mu_lo : mu1)
+             << "); lower min_friction, raise max_trials, or lower the target";
           L.note = os.str();
         } else {
           // Regula falsi (Illinois) on packing(mu) - target, decreasing in mu.

@@ -3,16 +3,19 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fcl/geometry/bvh/BVH_model.h>
-#include <fcl/geometry/shape/sphere.h>
-#include <fcl/math/bv/OBBRSS.h>
-#include <fcl/narrowphase/collision.h>
-#include <fcl/narrowphase/collision_object.h>
+#include "contact/analytic.hpp"
 
 namespace interlock {
 
+// Uniform grid over the mesh's bounding box (mesh frame). Each triangle is listed in the cells
+// it comes within half a cell diagonal of, so a query visits only cells its ball overlaps and a
+// grain far from the surface (inside the wheel's box but below the rim) costs one empty lookup.
 struct TriangleMesh::Bvh {
-  std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> model;
+  Vec3 lo;
+  double h = 0;
+  Eigen::Array3i dims;
+  std::vector<int> start, items;
+  long lin(const Eigen::Array3i& c) const { return (static_cast<long>(c.z()) * dims.y() + c.y()) * dims.x() + c.x(); }
 };
 
 TriangleMesh::TriangleMesh(std::vector<Vec3> v, std::vector<std::array<int, 3>> t,
@@ -35,13 +38,38 @@ TriangleMesh::TriangleMesh(std::vector<Vec3> v, std::vector<std::array<int, 3>> 
       throw ShapeError(source + ": triangle " + std::to_string(i) +
                        " is degenerate (zero area); remove it from the mesh");
   }
-  bvh_->model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-  std::vector<fcl::Vector3d> pts(vertices_.begin(), vertices_.end());
-  std::vector<fcl::Triangle> tri;
-  for (const auto& x : tris_) tri.emplace_back(x[0], x[1], x[2]);
-  bvh_->model->beginModel(static_cast<int>(tri.size()), static_cast<int>(pts.size()));
-  bvh_->model->addSubModel(pts, tri);
-  bvh_->model->endModel();
+  Bvh& G = *bvh_;
+  Vec3 lo = Vec3::Constant(1e300), hi = -lo;
+  for (const auto& t : tris_)
+    for (int k = 0; k < 3; ++k) lo = lo.cwiseMin(vertices_[t[k]]), hi = hi.cwiseMax(vertices_[t[k]]);
+  // About 48 cells along the longest side, at most ~2e5 cells in all.
+  G.h = std::max((hi - lo).maxCoeff() / 48, 1e-9);
+  for (;;) {
+    G.dims = (((hi - lo) / G.h).array().floor().cast<int>() + 1).max(1);
+    if (static_cast<double>(G.dims.prod()) <= 2e5) break;
+    G.h *= 1.25;
+  }
+  G.lo = lo;
+  std::vector<std::vector<int>> lists(G.dims.prod());
+  const double half_diag = 0.5 * std::sqrt(3.0) * G.h;
+  for (int i = 0; i < static_cast<int>(tris_.size()); ++i) {
+    const Triangle tr = triangle(i);
+    Vec3 tlo = tr.v[0].cwiseMin(tr.v[1]).cwiseMin(tr.v[2]), thi = tr.v[0].cwiseMax(tr.v[1]).cwiseMax(tr.v[2]);
+    const Eigen::Array3i c0 = ((tlo - lo) / G.h).array().floor().cast<int>().max(0);
+    const Eigen::Array3i c1 = ((thi - lo) / G.h).array().floor().cast<int>().min(G.dims - 1);
+    for (int z = c0.z(); z <= c1.z(); ++z)
+      for (int y = c0.y(); y <= c1.y(); ++y)
+        for (int x = c0.x(); x <= c1.x(); ++x) {
+          const Vec3 cc = lo + G.h * Vec3(x + 0.5, y + 0.5, z + 0.5);
+          int f;
+          if ((analytic::closestPointOnTriangle(cc, tr.v[0], tr.v[1], tr.v[2], f) - cc).norm() <= half_diag)
+            lists[G.lin(Eigen::Array3i(x, y, z))].push_back(i);
+        }
+  }
+  G.start.assign(lists.size() + 1, 0);
+  for (size_t c = 0; c < lists.size(); ++c) G.start[c + 1] = G.start[c] + static_cast<int>(lists[c].size());
+  G.items.reserve(G.start.back());
+  for (const auto& l : lists) G.items.insert(G.items.end(), l.begin(), l.end());
 }
 
 TriangleMesh::~TriangleMesh() = default;
@@ -49,16 +77,28 @@ TriangleMesh::TriangleMesh(TriangleMesh&&) noexcept = default;
 
 void TriangleMesh::candidates(const Vec3& c, double r, std::vector<int>& out) const {
   out.clear();
-  auto ball = std::make_shared<fcl::Sphered>(r);
-  fcl::Transform3d Tb = fcl::Transform3d::Identity();
-  Tb.translation() = c;
-  fcl::CollisionObjectd om(bvh_->model, fcl::Transform3d::Identity()), ob(ball, Tb);
-  fcl::CollisionRequestd req(static_cast<size_t>(tris_.size()), false);
-  fcl::CollisionResultd res;
-  fcl::collide(&om, &ob, req, res);
-  for (size_t i = 0; i < res.numContacts(); ++i) out.push_back(res.getContact(i).b1);
+  const Bvh& G = *bvh_;
+  // A triangle within r of c is within r + half a diagonal of the centre of the cell holding its
+  // closest point, so the cells overlapped by the ball's box hold every candidate.
+  const Eigen::Array3i c0 = ((c - Vec3::Constant(r) - G.lo) / G.h).array().floor().cast<int>().max(0);
+  const Eigen::Array3i c1 = ((c + Vec3::Constant(r) - G.lo) / G.h).array().floor().cast<int>().min(G.dims - 1);
+  if ((c0 > c1).any()) return;
+  for (int z = c0.z(); z <= c1.z(); ++z)
+    for (int y = c0.y(); y <= c1.y(); ++y)
+      for (int x = c0.x(); x <= c1.x(); ++x) {
+        const long cc = G.lin(Eigen::Array3i(x, y, z));
+        out.insert(out.end(), G.items.begin() + G.start[cc], G.items.begin() + G.start[cc + 1]);
+      }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
+  // Exact ball-triangle test.
+  out.erase(std::remove_if(out.begin(), out.end(),
+                           [&](int i) {
+                             const Triangle tr = triangle(i);
+                             int f;
+                             return (analytic::closestPointOnTriangle(c, tr.v[0], tr.v[1], tr.v[2], f) - c).norm() > r;
+                           }),
+            out.end());
 }
 
 Status collideMesh(const ShapeRef& a, const Pose& X_WA, const TriangleMesh& mesh,

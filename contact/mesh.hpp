@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-/// Grain against a triangle-mesh wall (the wheel). FCL's bounding-volume hierarchy (OBBRSS)
-/// finds the triangles near a grain; each candidate goes through the pair table as a Triangle.
+/// Grain against a triangle-mesh wall (the wheel). A uniform grid over the mesh finds the
+/// triangles near a grain (exact ball-triangle test; FCL's OBBRSS tree, used before, cost a
+/// heap allocation and a tree walk per grain and step); each candidate goes through the pair
+/// table as a Triangle.
 ///
 /// De-duplication: a grain touching a smooth surface near a shared edge or vertex touches
 /// several triangles of one physical surface; counting each would multiply the wall force.

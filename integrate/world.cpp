@@ -744,6 +744,15 @@ std::uint64_t World::stateHash() const {
 }
 
 
+std::vector<WallContact> World::meshContacts(int w) const {
+  const Impl& I = *impl_;
+  std::vector<WallContact> out;
+  for (size_t i = 0; i < s_.size() && !I.wall_off.empty(); ++i)
+    for (int e = I.wall_off[i]; e < I.wall_off[i + 1]; ++e)
+      if (I.wall[e].wall == kMeshBase + w) out.push_back({static_cast<int>(i), I.wall[e].point, -I.wall[e].F});
+  return out;
+}
+
 std::vector<int> World::contactCounts() const {
   const Impl& I = *impl_;
   std::vector<int> c(s_.size(), 0);

@@ -61,6 +61,12 @@ struct MeshWall {
   MeshContactOptions options;
 };
 
+/// One grain's contact on a wall this step: the force on the wall [N] at a world point [m].
+struct WallContact {
+  int particle;
+  Vec3 point_m, force_N;
+};
+
 /// Net contact force and torque on a wall this step (about its reference point).
 struct WallLoad {
   Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
@@ -108,6 +114,8 @@ class World {
   const MeshWall& mesh(int i) const { return meshes_[i]; }
   const WallLoad& planeLoad(int i) const { return plane_load_[i]; }
   const WallLoad& meshLoad(int i) const { return mesh_load_[i]; }
+  /// Every contact on mesh wall i this step, in particle order.
+  std::vector<WallContact> meshContacts(int i) const;
   const WorldConfig& config() const { return cfg_; }
   void setThreads(int t);
 

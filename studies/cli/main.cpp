@@ -5,9 +5,14 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "studies/cli/contact_json.hpp"
+#include "bed/bedfile.hpp"
+#include "bed/presets.hpp"
+#include "studies/bed_study.hpp"
 #include "studies/bench_settle.hpp"
+#include "studies/config/bed_config.hpp"
 #include "studies/config/yaml_check.hpp"
 #include "studies/scorecard.hpp"
 #include "studies/table.hpp"
@@ -58,7 +63,54 @@ int main(int argc, char** argv) {
   settle->add_option("--dt", b_dt, "time step [s] (benchmark A: 1e-5)")->check(CLI::PositiveNumber);
   settle->add_option("--size", b_size, "sphere radius / tri-sphere circumscribed radius / cube half-edge [m]");
 
+  // Beds: one config/preset reader for bed, bed-fig3 and bed-matched.
+  std::string bed_cfg, bed_preset, bed_out = "out/bed", bed_shapes = "sphere,trisphere,polyhedron";
+  std::string bed_frictions = "0,0.1,0.2,0.4,0.6,0.9";
+  int bed_threads = 2;
+  long bed_seed = -1;
+  auto bedOptions = [&](CLI::App* c, const char* out_default) {
+    c->add_option("CONFIG", bed_cfg, "bed config (YAML); see studies/configs/bed_quick.yaml");
+    c->add_option("--preset", bed_preset, "quick | paper (instead of a config)");
+    c->add_option("--out", bed_out, "output folder")->default_str(out_default);
+    c->add_option("--threads", bed_threads, "OpenMP threads")->check(CLI::PositiveNumber);
+    c->add_option("--seed", bed_seed, "seed (overrides the config)");
+  };
+  auto* bd = app.add_subcommand("bed", "prepare a test bed: layered settling to a target packing density");
+  bedOptions(bd, "out/bed");
+  auto* bf3 = app.add_subcommand("bed-fig3", "packing reached vs settling friction per shape (Johnson et al. Fig. 3)");
+  bedOptions(bf3, "out/fig3");
+  bf3->add_option("--shapes", bed_shapes, "comma-separated shapes");
+  bf3->add_option("--frictions", bed_frictions, "comma-separated friction coefficients");
+  auto* bm = app.add_subcommand("bed-matched", "matched beds of several shapes for a shape comparison");
+  bedOptions(bm, "out/matched");
+  bm->add_option("--shapes", bed_shapes, "comma-separated shapes");
+  auto* bi = app.add_subcommand("bed-info", "check a bed file and print its metadata");
+  std::string bed_file;
+  bi->add_option("FILE", bed_file, "bed file (.ilbed)")->required();
+
   CLI11_PARSE(app, argc, argv);
+  auto bedSpec = [&]() {
+    if (!bed_cfg.empty() && !bed_preset.empty())
+      throw std::invalid_argument("give a CONFIG or --preset, not both");
+    bed::BedSpec s = bed_cfg.empty() ? bed::presetBed(bed_preset.empty() ? "quick" : bed_preset)
+                                     : studies::loadBedSpec(bed_cfg);
+    if (bed_seed >= 0) s.seed = static_cast<std::uint64_t>(bed_seed);
+    s.threads = bed_threads;
+    s.validate(bed_cfg.empty() ? "preset " + s.name : bed_cfg);
+    return s;
+  };
+  auto splitList = [](const std::string& txt) {
+    std::vector<std::string> v;
+    std::stringstream ss(txt);
+    for (std::string x; std::getline(ss, x, ',');)
+      if (!x.empty()) v.push_back(x);
+    return v;
+  };
+  auto shapeList = [&]() {
+    std::vector<bed::GrainKind> v;
+    for (const auto& x : splitList(bed_shapes)) v.push_back(scenes::grainKindFromName(x));
+    return v;
+  };
   try {
     if (*sc) {
       studies::ScorecardConfig cfg;
@@ -126,6 +178,29 @@ int main(int argc, char** argv) {
         std::printf("%10.2f %7.3f %10.3f %11.3f %11.4f %6s\n", r.load_N, r.slip, r.dp_N,
                     1e3 * r.sinkage_m, r.torque_Nm, r.valid ? "yes" : "NO");
       std::printf("wrote %s and %s\n", cfg.csv_path.c_str(), cfg.json_path.c_str());
+      return 0;
+    }
+    if (*bd) return studies::runBed(bedSpec(), bed_out);
+    if (*bf3) {
+      std::vector<double> mus;
+      for (const auto& x : splitList(bed_frictions)) {
+        std::size_t used = 0;
+        double v = -1;
+        try {
+          v = std::stod(x, &used);
+        } catch (const std::exception&) {
+        }
+        if (used != x.size() || v < 0) throw std::invalid_argument("--frictions: '" + x + "' is not a friction coefficient >= 0");
+        mus.push_back(v);
+      }
+      return studies::runFig3(bedSpec(), shapeList(), mus, bed_out);
+    }
+    if (*bm) return studies::runMatched(bedSpec(), shapeList(), bed_out);
+    if (*bi) {
+      const auto b = bed::readBedFile(bed_file, 1);
+      std::cout << b.meta << "\n{\"file\": \"" << bed_file << "\", \"grains\": " << b.world->state().size()
+                << ", \"time_s\": " << b.world->time() << ", \"steps\": " << b.world->stepCount()
+                << ", \"state_hash\": \"" << std::hex << b.world->stateHash() << std::dec << "\"}\n";
       return 0;
     }
     if (*sh) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "bed/bedfile.hpp"
@@ -89,9 +90,35 @@ TEST(BedSurface, HeightMapOfOneLayerIsItsTop) {
   const HeightMap H = heightMap(*w, 0, 20 * r, 0, 20 * r, 10, 10);
   EXPECT_NEAR(H.mean(), 0.01 + r, 1e-15);
   EXPECT_NEAR(H.stddev(), 0, 1e-15);
-  // Finer than the grains: empty cells are filled from neighbours, still the same top.
-  const HeightMap F = heightMap(*w, 0, 20 * r, 0, 20 * r, 37, 37);
-  EXPECT_NEAR(F.mean(), 0.01 + r, 1e-12);
+  // Finer than the grains: each covered cell holds the exact cap height of its sphere.
+  const int n = 40;
+  const HeightMap F = heightMap(*w, 0, 20 * r, 0, 20 * r, n, n);
+  int covered = 0;
+  for (int iy = 0; iy < n; ++iy)
+    for (int ix = 0; ix < n; ++ix) {
+      const double x = (ix + 0.5) * 20 * r / n, y = (iy + 0.5) * 20 * r / n;
+      const double cx = (std::floor(x / (2 * r)) + 0.5) * 2 * r, cy = (std::floor(y / (2 * r)) + 0.5) * 2 * r;
+      const double rho2 = (x - cx) * (x - cx) + (y - cy) * (y - cy);
+      if (rho2 >= r * r) continue;  // between the spheres: a hole, filled from neighbours
+      ++covered;
+      EXPECT_NEAR(F.z[iy * n + ix], 0.01 + std::sqrt(r * r - rho2), 1e-12);
+    }
+  EXPECT_GT(covered, n * n / 2);
+}
+
+TEST(BedSurface, PolyhedronTopIsItsUpperFace) {
+  // A cube turned 30 degrees about z: every vertical line through its footprint leaves it
+  // through the top face at z + e/2.
+  const double e = 4e-3;
+  auto w = std::make_unique<World>();
+  const int s = w->addShape(ConvexPolyhedron::box(Vec3::Constant(e))), m = w->addMaterial(grainMaterial());
+  Pose X;
+  X.position_m = Vec3(0, 0, 0.02);
+  X.orientation = Quat(Eigen::AngleAxisd(M_PI / 6, Vec3::UnitZ()));
+  w->addParticle(s, m, X);
+  for (double x : {-1e-3, 0.0, 1.3e-3})
+    for (double y : {-1.1e-3, 0.4e-3}) EXPECT_NEAR(grainTopAt(*w, 0, x, y), 0.02 + e / 2, 1e-15);
+  EXPECT_EQ(grainTopAt(*w, 0, 3e-3, 3e-3), -std::numeric_limits<double>::infinity());  // misses it
 }
 
 namespace {

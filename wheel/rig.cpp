@@ -1,0 +1,270 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "wheel/rig.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "bed/bedfile.hpp"
+
+namespace interlock::wheel {
+
+void RigParams::validate(const std::string& where) const {
+  auto need = [&](bool ok, const std::string& m) {
+    if (!ok) throw std::invalid_argument(where + ": " + m);
+  };
+  geometry.validate(where);
+  need(slip > -1 && slip <= 1, "slip must be in (-1, 1] (braking i < 0 needs v = r omega / (1 + i) finite)");
+  need(omega_rad_s > 0 && omega_rad_s < 100, "omega_rad_s must be in (0, 100)");
+  need(load_N > 0 && load_N < 1e5, "load_N must be in (0, 1e5)");
+  need(ramp_time_s > 0 && spinup_time_s >= 0 && drive_time_s > 0, "ramp_time_s and drive_time_s must be > 0, spinup_time_s >= 0");
+  need(output_interval_s > 0, "output_interval_s must be > 0");
+  need(vertical_damping_Ns_m >= 0, "vertical_damping_Ns_m must be >= 0");
+  need(steady_fraction > 0 && steady_fraction <= 1, "steady_fraction must be in (0, 1]");
+  need(batches >= 3 && batches <= 100, "batches must be in [3, 100]");
+  need(margin_m > 0, "margin_m must be > 0");
+  wheel_material.validate(where + ": wheel material");
+}
+
+double RigParams::carriageSpeed() const {
+  const double u = geometry.radius_m * omega_rad_s;
+  return slip >= 0 ? u * (1 - slip) : u / (1 + slip);
+}
+
+double slipFrom(double v, double omega, double r) {
+  const double u = r * omega;
+  return v <= u ? 1 - v / u : u / v - 1;
+}
+
+namespace {
+double meshOuterRadius(const TriangleMesh& m) {
+  double r = 0;
+  for (const auto& v : m.vertices()) r = std::max(r, std::hypot(v.x(), v.z()));
+  return r;
+}
+double angleAboutY(const Quat& q) {
+  const Vec3 e = q * Vec3::UnitX();  // rotation about +y takes +x towards -z
+  return std::atan2(-e.z(), e.x());
+}
+}  // namespace
+
+Rig::Rig(std::unique_ptr<World> bed, const RigParams& p, double L, double W) : p_(p), w_(std::move(bed)), L_(L), W_(W) {
+  p_.validate("rig");
+  const double d = p_.grain_size_m;
+  const int nx = std::max(4, static_cast<int>(2 * L / d)), ny = std::max(4, static_cast<int>(2 * W / d));
+  surface_ = bed::heightMap(*w_, 0, L, 0, W, nx, ny);
+  auto mesh = p_.mesh ? p_.mesh : std::shared_ptr<const TriangleMesh>(makeWheelMesh(p_.geometry));
+  const double rout = meshOuterRadius(*mesh);
+  if (2 * p_.margin_m >= L) throw std::invalid_argument("rig: margin_m leaves no travel in a bed of length " + std::to_string(L));
+  // Highest grain top under the wheel's footprint: the wheel starts 0.5 mm above it.
+  double top = -std::numeric_limits<double>::infinity();
+  const double hw = 0.5 * p_.geometry.width_m;
+  for (int iy = 0; iy < ny; ++iy)
+    for (int ix = 0; ix < nx; ++ix) {
+      const double x = (ix + 0.5) * L / nx, y = (iy + 0.5) * W / ny;
+      const double z = surface_.z[iy * nx + ix];
+      if (std::abs(x - p_.margin_m) <= 0.5 * p_.geometry.radius_m && std::abs(y - 0.5 * W) <= hw) {
+        const double dx = x - p_.margin_m, dz = rout - std::sqrt(std::max(0.0, rout * rout - dx * dx));
+        top = std::max(top, z - dz);  // the rim curves up away from its lowest point
+      }
+    }
+  if (!std::isfinite(top)) throw std::invalid_argument("rig: no grains under the wheel's start position");
+  MeshWall mw;
+  mw.name = "wheel";
+  mw.mesh = mesh;
+  mw.X.position_m = Vec3(p_.margin_m, 0.5 * W, top + rout + 5e-4);
+  mw.material = w_->addMaterial(p_.wheel_material);
+  mesh_ = w_->addMesh(mw);
+  t0_ = w_->time();
+  const double v = p_.carriageSpeed(), travel = L - 2 * p_.margin_m;
+  double drive = p_.drive_time_s;
+  if (v > 0) drive = std::min(drive, travel / v - 0.5 * p_.spinup_time_s);
+  if (drive <= 0) throw std::invalid_argument("rig: the bed is too short for the spin-up at this speed");
+  t_end_ = p_.ramp_time_s + p_.spinup_time_s + drive;
+  next_out_ = p_.output_interval_s;
+}
+
+double Rig::loadAt(double tr) const { return p_.load_N * std::clamp(tr / p_.ramp_time_s, 0.0, 1.0); }
+
+double Rig::driveFactor(double tr) const {
+  if (tr < p_.ramp_time_s) return 0;
+  if (p_.spinup_time_s <= 0) return 1;
+  return std::clamp((tr - p_.ramp_time_s) / p_.spinup_time_s, 0.0, 1.0);
+}
+
+double Rig::undisturbedSurface(double x) const {
+  const double d = p_.grain_size_m, hw = 0.5 * p_.geometry.width_m;
+  return surface_.meanIn(x - d, x + d, 0.5 * W_ - hw, 0.5 * W_ + hw);
+}
+
+void Rig::stepOnce() {
+  const double tr = w_->time() - t0_;
+  const double f = driveFactor(tr);
+  MeshWall& M = w_->mesh(mesh_);
+  M.velocity = Vec3(f * p_.carriageSpeed(), 0, vz_);
+  M.omega = Vec3(0, f * p_.omega_rad_s, 0);
+  w_->step(1);
+  const double h = w_->dt();
+  const WallLoad& F = w_->meshLoad(mesh_);
+  const double m = p_.load_N / 9.81;
+  vz_ += h * (F.force.z() - loadAt(w_->time() - t0_) - p_.vertical_damping_Ns_m * vz_) / m;
+  acc_dp_ += F.force.x();
+  acc_fz_ += F.force.z();
+  acc_tq_ -= F.torque.y();
+  ++acc_n_;
+  const double trn = w_->time() - t0_;
+  if (trn + 1e-12 >= next_out_) {
+    Sample s;
+    s.t_s = trn;
+    s.x_m = M.X.position_m.x();
+    s.z_m = M.X.position_m.z();
+    s.vx_m_s = M.velocity.x();
+    s.vz_m_s = vz_;
+    // Unwrapped rotation angle from the mesh's actual orientation, as a rate over the interval.
+    s.omega_rad_s = M.omega.y();
+    s.angle_rad = angleAboutY(M.X.orientation);  // rates come from differences (summary)
+    s.dp_N = acc_dp_ / acc_n_;
+    s.fz_N = acc_fz_ / acc_n_;
+    s.torque_Nm = acc_tq_ / acc_n_;
+    s.sinkage_m = undisturbedSurface(s.x_m) - (s.z_m - p_.geometry.radius_m);
+    s.load_N = loadAt(trn);
+    s.contacts = F.contacts;
+    s.driving = driveFactor(tr) >= 1.0;
+    samples_.push_back(s);
+    acc_dp_ = acc_fz_ = acc_tq_ = 0;
+    acc_n_ = 0;
+    next_out_ += p_.output_interval_s;
+  }
+  if (trn >= t_end_) done_ = true;
+}
+
+bool Rig::advance(long steps) {
+  for (long k = 0; k < steps && !done_; ++k) stepOnce();
+  return !done_;
+}
+
+double Rig::progress() const { return std::clamp((w_->time() - t0_) / t_end_, 0.0, 1.0); }
+
+Trend batchTrend(const std::vector<double>& x, const std::vector<double>& y, int nb) {
+  const int n = static_cast<int>(y.size());
+  nb = std::min(nb, n);
+  std::vector<double> xb, yb;
+  for (int b = 0; b < nb; ++b) {
+    const int i0 = b * n / nb, i1 = (b + 1) * n / nb;
+    double sx = 0, sy = 0;
+    for (int i = i0; i < i1; ++i) sx += x[i], sy += y[i];
+    xb.push_back(sx / (i1 - i0)), yb.push_back(sy / (i1 - i0));
+  }
+  Trend t{0, 0, 0, 0};
+  if (nb == 0) return t;
+  double mx = 0, my = 0;
+  for (int b = 0; b < nb; ++b) mx += xb[b], my += yb[b];
+  mx /= nb, my /= nb;
+  double syy = 0, sxx = 0, sxy = 0;
+  for (int b = 0; b < nb; ++b) syy += (yb[b] - my) * (yb[b] - my), sxx += (xb[b] - mx) * (xb[b] - mx), sxy += (xb[b] - mx) * (yb[b] - my);
+  t.mean = my;
+  t.se = nb > 1 ? std::sqrt(syy / (nb - 1) / nb) : 0;
+  if (nb > 2 && sxx > 0) {
+    t.slope = sxy / sxx;
+    const double sse = std::max(0.0, syy - t.slope * sxy);
+    const double se_slope = std::sqrt(sse / (nb - 2) / sxx);
+    t.slope_t = se_slope > 0 ? t.slope / se_slope : (t.slope != 0 ? std::numeric_limits<double>::infinity() : 0);
+  }
+  return t;
+}
+
+Summary Rig::summary() const {
+  Summary S;
+  S.slip = p_.slip;
+  S.omega_rad_s = p_.omega_rad_s;
+  S.load_N = p_.load_N;
+  std::vector<const Sample*> drive;
+  for (const auto& s : samples_)
+    if (s.driving) drive.push_back(&s);
+  if (drive.size() < 4) {
+    S.steady_note = "fewer than 4 samples at full speed: run longer";
+    return S;
+  }
+  const double t1 = drive.back()->t_s, tstart = drive.front()->t_s;
+  const double ta = t1 - p_.steady_fraction * (t1 - tstart);
+  std::vector<double> t, dp, sk, tq, fz, x, ang;
+  for (const Sample* s : drive)
+    if (s->t_s >= ta) {
+      t.push_back(s->t_s), dp.push_back(s->dp_N), sk.push_back(s->sinkage_m), tq.push_back(s->torque_Nm);
+      fz.push_back(s->fz_N), x.push_back(s->x_m), ang.push_back(s->angle_rad);
+    }
+  S.samples = static_cast<int>(t.size());
+  S.window_t0_s = t.front(), S.window_t1_s = t.back();
+  const Trend Tdp = batchTrend(t, dp, p_.batches), Tsk = batchTrend(t, sk, p_.batches);
+  const Trend Ttq = batchTrend(t, tq, p_.batches), Tfz = batchTrend(t, fz, p_.batches);
+  S.dp_N = Tdp.mean, S.dp_se_N = Tdp.se, S.sinkage_m = Tsk.mean, S.sinkage_se_m = Tsk.se;
+  S.torque_Nm = Ttq.mean, S.torque_se_Nm = Ttq.se, S.fz_N = Tfz.mean, S.fz_se_N = Tfz.se;
+  S.sinkage_rate_m_s = Tsk.slope, S.dp_rate_N_s = Tdp.slope;
+  // Kinematics from the wheel's actual motion: travel and unwrapped rotation over the window.
+  double rot = 0;
+  for (size_t k = 1; k < ang.size(); ++k) rot += std::remainder(ang[k] - ang[k - 1], 2 * M_PI);
+  const double dtw = t.back() - t.front();
+  S.v_m_s = (x.back() - x.front()) / dtw;
+  S.slip_measured = slipFrom(S.v_m_s, rot / dtw, p_.geometry.radius_m);
+  S.travel_m = drive.back()->x_m - samples_.front().x_m;
+  // Steady: no significant trend (batch-means regression |t| > 3) that is also large.
+  const double span = dtw;
+  const bool sk_trend = std::abs(Tsk.slope_t) > 3 &&
+                        std::abs(Tsk.slope * span) > std::max(0.1 * p_.grain_size_m, 0.1 * std::abs(S.sinkage_m));
+  const bool dp_trend = std::abs(Tdp.slope_t) > 3 &&
+                        std::abs(Tdp.slope * span) > std::max(0.05 * p_.load_N, 0.2 * std::abs(S.dp_N));
+  S.steady = !sk_trend && !dp_trend;
+  if (sk_trend)
+    S.steady_note = "sinkage keeps changing: " + std::to_string(Tsk.slope * 1e3) + " mm/s over the window";
+  if (dp_trend)
+    S.steady_note += std::string(S.steady_note.empty() ? "" : "; ") + "drawbar pull keeps changing: " +
+                     std::to_string(Tdp.slope) + " N/s";
+  return S;
+}
+
+namespace {
+constexpr std::uint32_t kRigVersion = 1;
+}
+
+std::string Rig::checkpoint() const {
+  binio::Writer r;
+  r.pod(kRigVersion);
+  r.pod(p_.slip), r.pod(p_.omega_rad_s), r.pod(p_.load_N);  // fingerprint of the run
+  r.pod(mesh_), r.pod(L_), r.pod(W_), r.pod(t0_), r.pod(t_end_), r.pod(vz_);
+  r.pod(acc_dp_), r.pod(acc_fz_), r.pod(acc_tq_), r.pod(acc_n_), r.pod(next_out_), r.pod(done_);
+  r.pod(surface_.x0), r.pod(surface_.x1), r.pod(surface_.y0), r.pod(surface_.y1), r.pod(surface_.nx), r.pod(surface_.ny);
+  r.podVec(surface_.z);
+  r.podVec(samples_);
+  return bed::packBed(*w_, r.bytes());
+}
+
+std::unique_ptr<Rig> Rig::resume(const std::string& bytes, const std::string& src, const RigParams& p, int threads) {
+  auto b = bed::unpackBed(bytes, src, threads);
+  binio::Reader r(b.meta.data(), b.meta.size(), src);
+  r.section("rig state");
+  if (r.pod<std::uint32_t>() != kRigVersion) r.fail("rig state version differs from this build's; start the run again");
+  const double slip = r.pod<double>(), omega = r.pod<double>(), load = r.pod<double>();
+  if (slip != p.slip || omega != p.omega_rad_s || load != p.load_N)
+    r.fail("checkpoint is of slip " + std::to_string(slip) + ", omega " + std::to_string(omega) + " rad/s, load " +
+           std::to_string(load) + " N, but the config asks for slip " + std::to_string(p.slip) + ", omega " +
+           std::to_string(p.omega_rad_s) + ", load " + std::to_string(p.load_N) +
+           "; restore the config or delete the checkpoint to start afresh");
+  std::unique_ptr<Rig> g(new Rig());
+  g->p_ = p;
+  g->w_ = std::move(b.world);
+  g->mesh_ = r.pod<int>(), g->L_ = r.pod<double>(), g->W_ = r.pod<double>();
+  g->t0_ = r.pod<double>(), g->t_end_ = r.pod<double>(), g->vz_ = r.pod<double>();
+  g->acc_dp_ = r.pod<double>(), g->acc_fz_ = r.pod<double>(), g->acc_tq_ = r.pod<double>();
+  g->acc_n_ = r.pod<long>(), g->next_out_ = r.pod<double>(), g->done_ = r.pod<bool>();
+  auto& H = g->surface_;
+  H.x0 = r.pod<double>(), H.x1 = r.pod<double>(), H.y0 = r.pod<double>(), H.y1 = r.pod<double>();
+  H.nx = r.pod<int>(), H.ny = r.pod<int>();
+  H.z = r.podVec<double>();
+  g->samples_ = r.podVec<Sample>();
+  if (!r.atEnd() || H.z.size() != static_cast<size_t>(H.nx) * H.ny || g->mesh_ < 0 || g->mesh_ >= g->w_->numMeshes())
+    r.fail("rig state is inconsistent (damaged checkpoint)");
+  return g;
+}
+
+}  // namespace interlock::wheel

@@ -96,7 +96,8 @@ std::string fmt(double v) {
 }  // namespace
 
 std::pair<double, double> writeSection(const std::string& path, const World& w, double y0, double x0, double x1,
-                                       double z0, double z1, SectionColour colour, int width_px) {
+                                       double z0, double z1, SectionColour colour, int width_px,
+                                       const std::vector<SectionCircle>& circles) {
   const auto& s = w.state();
   double dmean = 0;
   for (int i = 0; i < static_cast<int>(s.size()); ++i) dmean += grainEquivalentDiameter(w, i);
@@ -143,6 +144,17 @@ std::pair<double, double> writeSection(const std::string& path, const World& w, 
       }
       img.set(qx, py, colourMap((v - lo) / (hi - lo)));
     }
+  for (const auto& c : circles) {
+    const int nseg = 4000;
+    for (int k = 0; k < nseg; ++k) {
+      const double a = 2 * M_PI * k / nseg;
+      const int qx = static_cast<int>((c.x_m + c.r_m * std::cos(a) - x0) / px);
+      const int py = static_cast<int>((z1 - (c.z_m + c.r_m * std::sin(a))) / px);
+      for (int dx = 0; dx < 2; ++dx)
+        for (int dy = 0; dy < 2; ++dy)
+          if (qx + dx < width_px) img.set(qx + dx, py + dy, {0, 0, 0});
+    }
+  }
   // Colour bar with its range (bottom: lo, top: hi).
   for (int py = 10; py < hpx - 10; ++py)
     for (int qx = width_px + 20; qx < width_px + 45; ++qx)

@@ -24,12 +24,16 @@ void writePng(const std::string& path, const Image& img);
 std::array<unsigned char, 3> colourMap(double t);
 
 enum class SectionColour { Packing, ContactForce };
+/// Outline drawn over a section (e.g. the wheel rim): centre (x, z) and radius [m].
+struct SectionCircle {
+  double x_m, z_m, r_m;
+};
 /// Vertical cross-section of the grains at y = y0 over x in [x0, x1], z in [z0, z1], coloured
 /// by local packing density (2-grain-size cells, 2 grain sizes thick) or by the grain's contact
 /// force; a colour bar with its range is drawn on the right. Returns the value range used.
 std::pair<double, double> writeSection(const std::string& path, const World& w, double y0, double x0,
                                        double x1, double z0, double z1, SectionColour colour,
-                                       int width_px = 1000);
+                                       int width_px = 1000, const std::vector<SectionCircle>& circles = {});
 
 /// VTK legacy files: <prefix>_spheres.vtk (sphere and tri-sphere sub-spheres as points with
 /// radius, particle id, orientation quaternion, speed and contact force; render with Glyph →

@@ -330,21 +330,23 @@ std::unique_ptr<World> prepareBed(const BedSpec& spec, BedReport& rep, const Pro
           return phi;
         };
         // First trial at a third of the settling friction (Fig. 3: most of the packing range lies
-        // below it); the lowest friction, whose frictionless settling is the slowest to come to
-        // rest, is tried only when that is still too loose.
-        const double mu1 = std::max(spec.min_friction, spec.settle_friction / 3);
-        double phi1 = trial(mu1);
-        bool bracketed = phi1 >= target - tol;
-        if (bracketed) {
-          mu_lo = mu1, phi_lo = phi1;
-        } else if (mu1 > spec.min_friction && L.trials < spec.max_trials) {
-          mu_hi = mu1, phi_hi = phi1;
-          phi_lo = trial(mu_lo);
-          bracketed = phi_lo >= target - tol;
+        // below it); while still too loose, halve the friction (frictionless settling, the
+        // slowest to come to rest, is tried last, as min_friction).
+        double mu = std::max(spec.min_friction, spec.settle_friction / 3);
+        bool bracketed = false;
+        for (;;) {
+          const double phi = trial(mu);
+          if (phi >= target - tol) {
+            mu_lo = mu, phi_lo = phi, bracketed = true;
+            break;
+          }
+          mu_hi = mu, phi_hi = phi;
+          if (mu <= spec.min_friction || L.trials >= spec.max_trials) break;
+          mu = mu > 2 * spec.min_friction + 0.02 ? 0.5 * mu : spec.min_friction;
         }
         if (!bracketed) {
           std::ostringstream os;
-          os << "reached only " << best_phi << " (lowest friction tried " << (L.trials > 1 ? mu_lo : mu1)
+          os << "reached only " << best_phi << " (lowest friction tried " << mu_hi
              << "); lower min_friction, raise max_trials, or lower the target";
           L.note = os.str();
         } else {

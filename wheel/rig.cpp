@@ -127,7 +127,9 @@ void Rig::stepOnce() {
     s.dp_N = acc_dp_ / acc_n_;
     s.fz_N = acc_fz_ / acc_n_;
     s.torque_Nm = acc_tq_ / acc_n_;
-    s.sinkage_m = undisturbedSurface(s.x_m) - (s.z_m - p_.geometry.radius_m);
+    double lowest = std::numeric_limits<double>::infinity();
+    for (const auto& v : M.mesh->vertices()) lowest = std::min(lowest, (M.X.orientation * v).z());
+    s.sinkage_m = undisturbedSurface(s.x_m) - (s.z_m + lowest);
     s.load_N = loadAt(trn);
     s.contacts = F.contacts;
     s.driving = driveFactor(tr) >= 1.0;

@@ -12,8 +12,9 @@
 ///  - driving torque = the torque the motor applies about +y = minus the soil's torque about +y
 ///    on the wheel, about its centre.
 ///  - vertical force Fz = z-force of the soil on the wheel (balances the load in steady state).
-///  - sinkage = undisturbed surface at the wheel's x (the bed's height map before the wheel,
-///    averaged over the wheel's width and one grain size in x) minus the rim's lowest point.
+///  - sinkage = undisturbed surface at the wheel's x (the bed's exact height map before the
+///    wheel, averaged over the wheel's width and one grain size either side in x) minus the
+///    wheel's lowest point at that instant (a cleat tip, or the rim between cleats).
 ///
 /// Sequence: the wheel is placed with its lowest point (cleat tips) just above the surface; the
 /// load ramps from 0 to its set value over ramp_time_s (no rotation); then omega and v ramp up
@@ -42,7 +43,10 @@ struct RigParams {
   double drive_time_s = 1.0;
   double margin_m = 0.07;                  ///< wheel centre travels in [margin, length - margin]
   double output_interval_s = 0.005;
-  double vertical_damping_Ns_m = 200;      ///< dashpot c (bias c * sinkage rate: ~0.2 N at 1 mm/s)
+  /// Dashpot c to the carriage: damps the bounce of the load on the bed (c = 1000 N s/m is about
+  /// a third of critical for 11 kg on a bed of ~2e5 N/m) and biases the load by c x sinkage rate
+  /// (1 N at 1 mm/s), which vanishes in steady state; Fz is reported so the bias shows.
+  double vertical_damping_Ns_m = 1000;
   double steady_fraction = 0.5;            ///< average over this last fraction of the drive
   int batches = 8;                         ///< batch means for the standard errors
   double grain_size_m = 0.01;              ///< for the sinkage band and trend tolerance

@@ -13,6 +13,8 @@
 #include "studies/bed_study.hpp"
 #include "studies/bench_settle.hpp"
 #include "studies/config/bed_config.hpp"
+#include "studies/config/wheel_config.hpp"
+#include "studies/wheel_study.hpp"
 #include "studies/config/yaml_check.hpp"
 #include "studies/scorecard.hpp"
 #include "studies/table.hpp"
@@ -87,6 +89,22 @@ int main(int argc, char** argv) {
   auto* bi = app.add_subcommand("bed-info", "check a bed file and print its metadata");
   std::string bed_file;
   bi->add_option("FILE", bed_file, "bed file (.ilbed)")->required();
+
+  auto* wh = app.add_subcommand("wheel", "single-wheel rig: one run or a slip sweep on one bed (the main job)");
+  std::string wh_cfg, wh_preset, wh_out;
+  std::vector<double> wh_slips;
+  double wh_omega = 0;
+  int wh_threads = 0;
+  bool wh_resume = false;
+  long wh_stop = 0;
+  wh->add_option("CONFIG", wh_cfg, "wheel config (YAML); see studies/configs/wheel_quick.yaml");
+  wh->add_option("--preset", wh_preset, "quick | paper (instead of a config)");
+  wh->add_option("--slip", wh_slips, "slip(s) to run instead of the config's (driving > 0, braking < 0)");
+  wh->add_option("--omega", wh_omega, "angular velocity [rad/s] instead of the config's");
+  wh->add_option("--out", wh_out, "output folder");
+  wh->add_option("--threads", wh_threads, "OpenMP threads");
+  wh->add_flag("--resume", wh_resume, "continue from checkpoints; skip finished cases");
+  wh->add_option("--stop-after-steps", wh_stop, "checkpoint and stop at this step (split long runs into jobs)");
 
   CLI11_PARSE(app, argc, argv);
   auto bedSpec = [&]() {
@@ -181,6 +199,23 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*bd) return studies::runBed(bedSpec(), bed_out);
+    if (*wh) {
+      if (!wh_cfg.empty() && !wh_preset.empty()) throw std::invalid_argument("give a CONFIG or --preset, not both");
+      auto c = wh_cfg.empty() ? studies::presetWheel(wh_preset.empty() ? "quick" : wh_preset) : studies::loadWheelConfig(wh_cfg);
+      for (double i : wh_slips)
+        if (!(i > -1 && i <= 1)) throw std::invalid_argument("--slip " + std::to_string(i) + ": slip must be in (-1, 1]");
+      if (!wh_slips.empty()) c.slips = wh_slips;
+      if (wh_omega > 0) c.omegas = {wh_omega};
+      if (!wh_out.empty()) c.out_dir = wh_out;
+      if (wh_threads > 0) c.threads = wh_threads;
+      c.stop_after_steps = wh_stop;
+      try {
+        return studies::runWheelSweep(c, wh_resume);
+      } catch (const studies::StoppedEarly& e) {
+        std::cerr << "interlock: " << e.what() << "\n";
+        return 3;
+      }
+    }
     if (*bf3) {
       std::vector<double> mus;
       for (const auto& x : splitList(bed_frictions)) {

@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// Wheel-run configs (YAML), validated field by field:
+///
+///   preset: quick                 # quick | paper: bed preset and rig defaults (optional)
+///   bed:    {file: BED.ilbed}     # a prepared bed, or a bed config (as for `interlock bed`):
+///           {preset: quick, bed: {...}, grain: {...}, material: {...}, run: {...}}
+///   wheel:  {radius_m, width_m, cleats, cleat_height_m, cleat_thickness_m, segments,
+///            tie_down_patch, tie_down_span_deg, tie_down_depth_m, stl, stl_scale}
+///   rig:    {slips: [..], omegas_rad_s: [..], load_N, ramp_time_s, spinup_time_s, drive_time_s,
+///            margin_m, output_interval_s, vertical_damping_Ns_m, steady_fraction, batches}
+///   contact: {wheel_friction, wheel_E_Pa, wheel_poisson, wheel_restitution}
+///   output: {dir, checkpoint_every_s, vtk_snapshots}
+///   threads: 2
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "bed/prepare.hpp"
+#include "wheel/rig.hpp"
+
+namespace interlock::studies {
+
+struct WheelRunConfig {
+  std::string source = "preset";  ///< the config file, or "preset NAME"
+  std::string preset = "quick";
+  std::string bed_file;           ///< set: use this bed; else bed_spec is prepared (and cached)
+  bed::BedSpec bed_spec;
+  wheel::RigParams rig;           ///< template: slip and omega are set per case
+  std::string stl_path;
+  double stl_scale = 1;
+  std::vector<double> slips;
+  std::vector<double> omegas;
+  std::string out_dir = "out/wheel";
+  double checkpoint_every_s = 60;  ///< wall-clock seconds between checkpoints (0: off)
+  int vtk_snapshots = 4;           ///< VTK snapshots per run (0: only the final state)
+  int threads = 2;
+  long stop_after_steps = 0;       ///< > 0: checkpoint and stop at this step (split long runs; tests)
+};
+
+/// Thrown when a run stops early on purpose (stop_after_steps): not an error, exit code 3.
+struct StoppedEarly : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Defaults of a preset (quick | paper).
+WheelRunConfig presetWheel(const std::string& name);
+/// Reads and validates a config; relative paths are relative to the config's folder.
+WheelRunConfig loadWheelConfig(const std::string& path);
+
+}  // namespace interlock::studies

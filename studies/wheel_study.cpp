@@ -1,0 +1,259 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "studies/wheel_study.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "bed/bedfile.hpp"
+#include "bed/picture.hpp"
+#include "studies/bed_study.hpp"
+#include "studies/table.hpp"
+
+namespace interlock::studies {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+std::string readFile(const std::string& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+std::string timeText(double s) {
+  char b[32];
+  if (s < 120) std::snprintf(b, sizeof b, "%.0f s", s);
+  else if (s < 7200) std::snprintf(b, sizeof b, "%.1f min", s / 60);
+  else std::snprintf(b, sizeof b, "%.1f h", s / 3600);
+  return b;
+}
+std::string caseName(double slip, double omega) {
+  char b[64];
+  std::snprintf(b, sizeof b, "slip_%+.3f_w%.2f", slip, omega);
+  return b;
+}
+}  // namespace
+
+std::string ensureBed(const WheelRunConfig& c) {
+  if (!c.bed_file.empty()) {
+    bed::readBedFile(c.bed_file, 1);  // validate now: a bad file is named before any run starts
+    return c.bed_file;
+  }
+  fs::create_directories(c.out_dir);
+  const std::string path = c.out_dir + "/bed.ilbed";
+  const std::string want = json::parse(bedSpecJson(c.bed_spec)).dump();
+  if (fs::exists(path)) {
+    try {
+      const auto b = bed::readBedFile(path, 1);
+      if (json::parse(b.meta)["spec"].dump() == want) {
+        std::cerr << "interlock wheel: reusing the bed " << path << " (same spec)\n";
+        return path;
+      }
+      std::cerr << "interlock wheel: " << path << " was prepared from another spec; preparing it again\n";
+    } catch (const std::exception& e) {
+      std::cerr << "interlock wheel: " << e.what() << "; preparing the bed again\n";
+    }
+  }
+  bed::BedSpec s = c.bed_spec;
+  s.threads = c.threads;
+  bed::BedReport rep;
+  auto w = bed::prepareBed(s, rep, stderrProgress(s.layers));
+  bed::writeBedFile(path, *w, bedReportJson(s, rep));
+  std::cerr << "interlock wheel: bed ready: " << rep.grains << " grains, packing " << rep.packing << " in "
+            << timeText(rep.wall_s) << "\n";
+  return path;
+}
+
+std::string caseJson(const CaseResult& r, const WheelRunConfig& c) {
+  const auto& S = r.summary;
+  return json{{"slip", S.slip},
+              {"slip_measured", S.slip_measured},
+              {"omega_rad_s", S.omega_rad_s},
+              {"v_m_s", S.v_m_s},
+              {"load_N", S.load_N},
+              {"dp_N", S.dp_N},
+              {"dp_se_N", S.dp_se_N},
+              {"sinkage_m", S.sinkage_m},
+              {"sinkage_se_m", S.sinkage_se_m},
+              {"torque_Nm", S.torque_Nm},
+              {"torque_se_Nm", S.torque_se_Nm},
+              {"fz_N", S.fz_N},
+              {"fz_se_N", S.fz_se_N},
+              {"steady", S.steady},
+              {"steady_note", S.steady_note},
+              {"sinkage_rate_m_s", S.sinkage_rate_m_s},
+              {"dp_rate_N_s", S.dp_rate_N_s},
+              {"window_s", {S.window_t0_s, S.window_t1_s}},
+              {"travel_m", S.travel_m},
+              {"samples", S.samples},
+              {"grains", r.grains},
+              {"steps", r.steps},
+              {"wall_s", r.wall_s},
+              {"peak_rss_mb", r.peak_rss_mb},
+              {"config", c.source},
+              {"conventions",
+               "DP = x-force of the soil on the wheel (> 0 pulls forward); torque = motor torque about the axle; "
+               "sinkage = undisturbed surface (bed height map) minus the wheel's lowest point; slip from the rim radius"}}
+      .dump(2);
+}
+
+CaseResult runWheelCase(const WheelRunConfig& c, const std::string& bed_path, double slip, double omega,
+                        const std::string& dir, bool resume, const std::string& label) {
+  fs::create_directories(dir);
+  wheel::RigParams p = c.rig;
+  p.slip = slip;
+  p.omega_rad_s = omega;
+  const std::string ck = dir + "/checkpoint.ilck";
+  const auto t0 = std::chrono::steady_clock::now();
+  std::unique_ptr<wheel::Rig> rig;
+  if (resume && fs::exists(ck)) {
+    rig = wheel::Rig::resume(readFile(ck), ck, p, c.threads);
+    std::cerr << label << " resuming from " << ck << " at t = " << rig->world().time() << " s\n";
+  } else {
+    auto b = bed::readBedFile(bed_path, c.threads);
+    const json meta = json::parse(b.meta);
+    const double L = meta["spec"]["length_m"], W = meta["spec"]["width_m"];
+    p.grain_size_m = meta["spec"]["grain"]["equivalent_diameter_m"];
+    rig = std::make_unique<wheel::Rig>(std::move(b.world), p, L, W);
+  }
+  const double dt = rig->world().dt();
+  std::cerr << label << ": " << rig->world().state().size() << " grains, " << rig->world().timeStepReport() << "; "
+            << rig->plannedTime() << " s to simulate (" << static_cast<long>(rig->plannedTime() / dt) << " steps)\n";
+  auto last_print = t0, last_ck = t0;
+  int snap = 0;
+  const double snap_every = c.vtk_snapshots > 0 ? rig->plannedTime() / c.vtk_snapshots : 1e300;
+  const double tstart = rig->world().time() - rig->progress() * rig->plannedTime();
+  snap = static_cast<int>((rig->world().time() - tstart) / snap_every);
+  const double prog0 = rig->progress();
+  while (rig->advance(100)) {
+    const auto now = std::chrono::steady_clock::now();
+    const double el = std::chrono::duration<double>(now - t0).count();
+    if ((rig->world().time() - tstart) >= (snap + 1) * snap_every) {
+      ++snap;
+      char b[32];
+      std::snprintf(b, sizeof b, "/vtk_%03d", snap);
+      bed::writeVtk(dir + b, rig->world());
+    }
+    if (std::chrono::duration<double>(now - last_print).count() > 5) {
+      last_print = now;
+      const double pr = rig->progress();
+      const auto& s = rig->samples().back();
+      std::fprintf(stderr, "%s %3.0f%% t %.3f of %.3f s, DP %.1f N, sinkage %.1f mm, Fz %.0f N, about %s left\n",
+                   label.c_str(), 100 * pr, s.t_s, rig->plannedTime(), s.dp_N, 1e3 * s.sinkage_m, s.fz_N,
+                   timeText(el * (1 - pr) / std::max(1e-9, pr - prog0)).c_str());
+    }
+    if (c.checkpoint_every_s > 0 && std::chrono::duration<double>(now - last_ck).count() > c.checkpoint_every_s) {
+      last_ck = now;
+      bed::writeFileAtomic(ck, rig->checkpoint());
+    }
+    if (c.stop_after_steps > 0 && rig->world().stepCount() >= c.stop_after_steps) {
+      bed::writeFileAtomic(ck, rig->checkpoint());
+      throw StoppedEarly(label + ": stopped at step " + std::to_string(rig->world().stepCount()) +
+                         " as asked (--stop-after-steps); checkpoint " + ck + "; continue with --resume");
+    }
+  }
+  CaseResult r;
+  r.slip = slip, r.omega_rad_s = omega, r.dir = dir;
+  r.summary = rig->summary();
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.peak_rss_mb = bed::peakRssMb();
+  r.steps = rig->world().stepCount();
+  r.grains = static_cast<int>(rig->world().state().size());
+  // Outputs.
+  {
+    std::ostringstream os;
+    os.precision(10);
+    os << "# interlock wheel run " << label << "; DP = soil x-force on the wheel (> 0 forward); torque = motor torque\n"
+       << "t_s,x_m,z_m,vx_m_s,vz_m_s,omega_rad_s,angle_rad,dp_N,fz_N,torque_Nm,sinkage_m,load_N,contacts,driving\n";
+    for (const auto& s : rig->samples())
+      os << s.t_s << "," << s.x_m << "," << s.z_m << "," << s.vx_m_s << "," << s.vz_m_s << "," << s.omega_rad_s << ","
+         << s.angle_rad << "," << s.dp_N << "," << s.fz_N << "," << s.torque_Nm << "," << s.sinkage_m << ","
+         << s.load_N << "," << s.contacts << "," << (s.driving ? 1 : 0) << "\n";
+    bed::writeFileAtomic(dir + "/series.csv", os.str());
+    std::ostringstream cs;
+    cs.precision(10);
+    cs << "# contact forces on the wheel at the last step (force on the wheel, world frame)\nparticle,x_m,y_m,z_m,fx_N,fy_N,fz_N\n";
+    for (const auto& k : rig->world().meshContacts(rig->meshIndex()))
+      cs << k.particle << "," << k.point_m.x() << "," << k.point_m.y() << "," << k.point_m.z() << "," << k.force_N.x()
+         << "," << k.force_N.y() << "," << k.force_N.z() << "\n";
+    bed::writeFileAtomic(dir + "/contacts.csv", cs.str());
+  }
+  bed::writeVtk(dir + "/final", rig->world());
+  {
+    const MeshWall& M = rig->world().mesh(rig->meshIndex());
+    const double R = p.geometry.radius_m, xc = M.X.position_m.x(), zc = M.X.position_m.z();
+    bed::writeSection(dir + "/fig8.png", rig->world(), M.X.position_m.y(), xc - 1.4 * R, xc + 1.4 * R,
+                      std::max(0.0, zc - 1.8 * R), zc - 0.3 * R, bed::SectionColour::ContactForce, 900,
+                      {{xc, zc, R}, {xc, zc, p.geometry.outerRadius()}});
+  }
+  bed::writeFileAtomic(dir + "/summary.json", caseJson(r, c) + "\n");
+  runPlot("plot_wheel.py", {dir + "/series.csv", dir + "/summary.json", dir + "/timeseries.png"});
+  fs::remove(ck);
+  return r;
+}
+
+int runWheelSweep(const WheelRunConfig& c, bool resume) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string bed_path = ensureBed(c);
+  std::vector<CaseResult> res;
+  const int ncase = static_cast<int>(c.slips.size() * c.omegas.size());
+  int k = 0;
+  for (double omega : c.omegas)
+    for (double slip : c.slips) {
+      ++k;
+      const std::string dir = c.out_dir + "/" + caseName(slip, omega);
+      char label[96];
+      std::snprintf(label, sizeof label, "[case %d/%d slip %.2f omega %.1f]", k, ncase, slip, omega);
+      if (resume && fs::exists(dir + "/summary.json") && !fs::exists(dir + "/checkpoint.ilck")) {
+        CaseResult r;
+        const json j = json::parse(readFile(dir + "/summary.json"));
+        r.slip = slip, r.omega_rad_s = omega, r.dir = dir, r.reused = true;
+        r.summary.slip = j["slip"], r.summary.dp_N = j["dp_N"], r.summary.dp_se_N = j["dp_se_N"];
+        r.summary.sinkage_m = j["sinkage_m"], r.summary.sinkage_se_m = j["sinkage_se_m"];
+        r.summary.torque_Nm = j["torque_Nm"], r.summary.steady = j["steady"], r.summary.load_N = j["load_N"];
+        r.summary.steady_note = j["steady_note"], r.summary.fz_N = j["fz_N"];
+        r.wall_s = j["wall_s"], r.steps = j["steps"], r.grains = j["grains"], r.peak_rss_mb = j["peak_rss_mb"];
+        std::cerr << label << " finished earlier: " << dir << "/summary.json\n";
+        res.push_back(r);
+        continue;
+      }
+      res.push_back(runWheelCase(c, bed_path, slip, omega, dir, resume, label));
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::cerr << label << " done in " << timeText(res.back().wall_s) << "; sweep about "
+                << timeText(el / k * (ncase - k)) << " left\n";
+    }
+  // Sweep table in the `interlock table` format (plot_sweep.py and `table` read it).
+  TableConfig tc;
+  tc.source = "dem";
+  tc.wheel.radius_m = c.rig.geometry.radius_m;
+  tc.wheel.width_m = c.rig.geometry.width_m;
+  tc.wheel.cleat_height_m = c.rig.geometry.cleats > 0 ? c.rig.geometry.cleat_height_m : 0;
+  tc.csv_path = c.out_dir + "/sweep.csv";
+  tc.json_path = c.out_dir + "/sweep.json";
+  std::vector<TableRow> rows;
+  std::printf("%6s %7s %10s %9s %12s %11s %11s %8s %7s  %s\n", "omega", "slip", "DP_N", "DP_se_N", "sinkage_mm",
+              "sink_se_mm", "torque_Nm", "Fz_N", "wall_s", "steady");
+  for (const auto& r : res) {
+    const auto& S = r.summary;
+    if (c.omegas.size() == 1 || r.omega_rad_s == c.omegas.front())
+      rows.push_back({S.load_N, S.slip, S.dp_N, S.sinkage_m, S.torque_Nm, S.dp_se_N, S.sinkage_se_m, S.steady});
+    std::printf("%6.2f %7.3f %10.2f %9.2f %12.2f %11.2f %11.3f %8.1f %7.0f  %s\n", r.omega_rad_s, S.slip, S.dp_N,
+                S.dp_se_N, 1e3 * S.sinkage_m, 1e3 * S.sinkage_se_m, S.torque_Nm, S.fz_N, r.wall_s,
+                S.steady ? "yes" : ("NO: " + S.steady_note).c_str());
+  }
+  writeTable(tc, rows);
+  if (rows.size() > 1) runPlot("plot_sweep.py", {c.out_dir + "/sweep.png", tc.json_path});
+  const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("sweep of %d cases in %s (bed %s); wrote %s/sweep.csv, sweep.json, sweep.png\n", ncase,
+              timeText(el).c_str(), bed_path.c_str(), c.out_dir.c_str());
+  return 0;
+}
+
+}  // namespace interlock::studies

@@ -1,0 +1,38 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// interlock wheel: one run or a sweep of wheel runs on one bed, with outputs per run
+/// (series.csv, summary.json, VTK snapshots, timeseries.png, contacts.csv, fig8.png) and per
+/// sweep (sweep.csv, sweep.json in the `interlock table` format, sweep.png, a printed table).
+#include <string>
+#include <vector>
+
+#include "studies/config/wheel_config.hpp"
+#include "wheel/rig.hpp"
+
+namespace interlock::studies {
+
+struct CaseResult {
+  double slip, omega_rad_s;
+  wheel::Summary summary;
+  double wall_s = 0, peak_rss_mb = 0;
+  long steps = 0;
+  int grains = 0;
+  std::string dir;
+  bool reused = false;  ///< finished earlier (summary.json found) and skipped
+};
+
+/// Loads the bed file, or prepares the bed spec once and caches it as <out>/bed.ilbed (reused
+/// when its stored spec equals this one). Returns the bed path.
+std::string ensureBed(const WheelRunConfig& c);
+
+/// Runs one case into `dir` (resuming from dir/checkpoint.ilck when resume is set).
+CaseResult runWheelCase(const WheelRunConfig& c, const std::string& bed_path, double slip, double omega,
+                        const std::string& dir, bool resume, const std::string& label);
+
+/// All slips x omegas of the config; writes the sweep outputs; returns 0.
+int runWheelSweep(const WheelRunConfig& c, bool resume);
+
+/// summary.json text of a case.
+std::string caseJson(const CaseResult& r, const WheelRunConfig& c);
+
+}  // namespace interlock::studies

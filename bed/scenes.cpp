@@ -49,6 +49,19 @@ std::unique_ptr<World> makeSettleBox(const SettleBoxParams& p) {
   return w;
 }
 
+std::unique_ptr<World> makeRigidSlab(double L, double W, double T, double mu, double dt) {
+  WorldConfig wc;
+  wc.dt = dt;
+  wc.wall_slots_per_sub = 8;  // room for several wheel triangles of different normals at once
+  auto w = std::make_unique<World>(wc);
+  const int slab = w->addMaterial(laws::Material{"slab", 1e8, 0.3, 1e4, 0.5, mu, 0, 0.3, 0});
+  const int shape = w->addShape(ConvexPolyhedron::box(Vec3(L, W, T)));
+  Pose X;
+  X.position_m = Vec3(0.5 * L, 0.5 * W, 0.5 * T);
+  w->setFixed(w->addParticle(shape, slab, X));
+  return w;
+}
+
 void addBoxWalls(World& w, const Vec3& L, int mat, bool lid) {
   auto wall = [&](const Vec3& at, const Vec3& inward, const char* name) {
     PlaneWall pw;

@@ -29,6 +29,12 @@ struct SettleBoxParams {
 };
 std::unique_ptr<World> makeSettleBox(const SettleBoxParams& p);
 
+/// A rigid flat floor for wheel tests without grains: one fixed slab (a box polyhedron held in
+/// place, top face at z = thickness). Its modulus is a grain's (E = 1e8 Pa), so a 110 N wheel
+/// indents it by ~0.1 mm and its Mindlin tangential spring is not so stiff that the micro-slip
+/// of a facetted rim saturates friction while rolling. Friction `mu` on its top.
+std::unique_ptr<World> makeRigidSlab(double length_m, double width_m, double thickness_m, double mu, double dt_s);
+
 /// Plane walls of the box [0, size]: floor, four sides and, if lid, a lid, all facing inward.
 void addBoxWalls(World& w, const Vec3& size_m, int material, bool lid);
 

@@ -26,6 +26,8 @@ struct ParticleState {
   // cold
   std::vector<int> shape, material;
   std::vector<double> mass, bound_r, hertz_r, inertia_mean;
+  std::vector<Vec3> inertia;          ///< body principal moments [kg m^2]
+  std::vector<unsigned char> fixed;  ///< 1: held in place (inverse mass and inertia zero)
 
   size_t size() const { return x.size(); }
   Vec3 omega(size_t i) const {

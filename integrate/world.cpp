@@ -216,8 +216,23 @@ int World::addParticle(int shape, int material, const Pose& X, const Vec3& v, co
   s_.bound_r.push_back(sh.ref().boundingRadius());
   s_.hertz_r.push_back(hertz_r);
   s_.inertia_mean.push_back(I.mean());
+  s_.inertia.push_back(I);
+  s_.fixed.push_back(0);
   ready_ = false;
   return static_cast<int>(s_.size()) - 1;
+}
+
+void World::setFixed(int i, bool fixed) {
+  if (i < 0 || i >= static_cast<int>(s_.size())) throw std::invalid_argument("setFixed: unknown particle " + std::to_string(i));
+  s_.fixed[i] = fixed;
+  if (fixed) {
+    s_.inv_mass[i] = 0;
+    s_.inv_inertia[i] = Vec3::Zero();
+    s_.v[i] = s_.L[i] = Vec3::Zero();
+  } else {
+    s_.inv_mass[i] = 1.0 / s_.mass[i];
+    s_.inv_inertia[i] = s_.inertia[i].cwiseInverse();
+  }
 }
 
 int World::addPlane(PlaneWall w) {
@@ -268,10 +283,10 @@ void World::prepareTables() {
     for (const auto& v : m.mesh->vertices()) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
     I.mesh_aabb.emplace_back(lo, hi);
   }
-  // Wall contact slots: up to 4 surfaces per sub-body at once (a grain in a box corner has 3).
+  // Wall contact slots: wall_slots_per_sub surfaces per sub-body at once.
   I.wall_off.assign(s_.size() + 1, 0);
   for (size_t i = 0; i < s_.size(); ++i)
-    I.wall_off[i + 1] = I.wall_off[i] + 4 * maxSub(refs_[s_.shape[i]].kind);
+    I.wall_off[i + 1] = I.wall_off[i] + cfg_.wall_slots_per_sub * maxSub(refs_[s_.shape[i]].kind);
 }
 
 void World::ensureReady() {
@@ -570,7 +585,11 @@ void World::computeForces() {
         const Status st = collideMesh(ref, Xi, *M.mesh, M.X, cfg_.narrowphase, cs, M.options);
         if (st != Status::Ok) worst = kInf;
         for (const auto& c : cs) {
-          const Kin W{M.X.position_m, M.velocity, M.omega, kInf, kInf};
+          // The wall is rigid: its material velocity at the contact is that of its own surface
+          // point, a half depth from the mid-depth point towards the grain (n points grain ->
+          // wall). Shifting the reference by +n delta/2 makes r_B end there. Without it a turning
+          // wheel would creep against the ground at omega delta / 2 while rolling freely.
+          const Kin W{M.X.position_m + 0.5 * c.depth_m * c.normal, M.velocity, M.omega, kInf, kInf};
           apply(kMeshBase + w, c, W, M.material);
         }
       }
@@ -813,7 +832,7 @@ void World::save(binio::Writer& w) const {
   w.pod(cfg_.dt), w.pod(cfg_.dt_safety), w.pod(cfg_.skin_fraction);
   w.pod(static_cast<int>(cfg_.model.normal)), w.pod(cfg_.model.linear_collision_time_s), w.pod(cfg_.model.kt_over_kn);
   w.pod(static_cast<int>(cfg_.narrowphase.backend)), w.pod(cfg_.narrowphase.analytic), w.pod(cfg_.narrowphase.rel_tol);
-  w.pod(cfg_.max_overlap_fraction), w.pod(cfg_.max_speed_m_s);
+  w.pod(cfg_.max_overlap_fraction), w.pod(cfg_.max_speed_m_s), w.pod(cfg_.wall_slots_per_sub);
   // shapes
   w.pod<std::uint64_t>(shapes_.size());
   for (const auto& sh : shapes_) {
@@ -842,7 +861,7 @@ void World::save(binio::Writer& w) const {
   }
   // particles
   w.vec3s(s_.x), w.quats(s_.q), w.vec3s(s_.v), w.vec3s(s_.L), w.vec3s(s_.f), w.vec3s(s_.tau);
-  w.podVec(s_.shape), w.podVec(s_.material);
+  w.podVec(s_.shape), w.podVec(s_.material), w.podVec(s_.fixed);
   // run state
   w.pod(dt_), w.pod(t_), w.pod(steps_), w.pod(rebuilds_);
   w.podVec(I.pairs);
@@ -881,6 +900,8 @@ std::unique_ptr<World> World::load(binio::Reader& r, int threads) {
   cfg.narrowphase.backend = static_cast<Backend>(be);
   cfg.narrowphase.analytic = r.pod<bool>(), cfg.narrowphase.rel_tol = r.pod<double>();
   cfg.max_overlap_fraction = r.pod<double>(), cfg.max_speed_m_s = r.pod<double>();
+  cfg.wall_slots_per_sub = r.pod<int>();
+  if (cfg.wall_slots_per_sub < 1 || cfg.wall_slots_per_sub > 64) r.fail("wall_slots_per_sub out of range");
   cfg.threads = threads;
   auto W = std::make_unique<World>(cfg);
   r.section("shapes");
@@ -937,9 +958,10 @@ std::unique_ptr<World> World::load(binio::Reader& r, int threads) {
   const auto q = r.quats();
   const auto v = r.vec3s(), L = r.vec3s(), f = r.vec3s(), tau = r.vec3s();
   const auto shape = r.podVec<int>(), mat = r.podVec<int>();
+  const auto fixed = r.podVec<unsigned char>();
   const size_t n = x.size();
   if (q.size() != n || v.size() != n || L.size() != n || f.size() != n || tau.size() != n ||
-      shape.size() != n || mat.size() != n)
+      shape.size() != n || mat.size() != n || fixed.size() != n)
     r.fail("particle arrays have different lengths");
   for (size_t i = 0; i < n; ++i) {
     if (shape[i] < 0 || shape[i] >= static_cast<int>(ns) || mat[i] < 0 || mat[i] >= static_cast<int>(nmat))
@@ -949,6 +971,8 @@ std::unique_ptr<World> World::load(binio::Reader& r, int threads) {
     X.orientation = q[i];
     W->addParticle(shape[i], mat[i], X, v[i]);
   }
+  for (size_t i = 0; i < n; ++i)
+    if (fixed[i]) W->setFixed(static_cast<int>(i));
   // Bit for bit: the stored orientation (addParticle normalises), L, forces and torques.
   W->s_.q = q, W->s_.L = L, W->s_.f = f, W->s_.tau = tau;
   r.section("run state");

@@ -43,6 +43,9 @@ struct WorldConfig {
   NarrowphaseOptions narrowphase;
   double max_overlap_fraction = 0.25;  ///< guard: overlap beyond this fraction of grain size
   double max_speed_m_s = 1e3;          ///< guard: a grain faster than this is a blow-up
+  /// Wall contacts one sub-body may have at once (a grain in a box corner has 3; a large slab
+  /// under a wheel has 4 corners on the floor and the wheel on top).
+  int wall_slots_per_sub = 4;
 };
 
 struct PlaneWall {
@@ -82,6 +85,9 @@ class World {
   int addMaterial(const laws::Material& m);
   int addParticle(int shape, int material, const Pose& X, const Vec3& v = Vec3::Zero(),
                   const Vec3& omega = Vec3::Zero());
+  /// Holds particle i in place (a rigid floor or fixture): zero inverse mass and inertia, so it
+  /// neither moves nor turns; its mass still sets the damping of its contacts.
+  void setFixed(int i, bool fixed = true);
   int addPlane(PlaneWall w);
   int addMesh(MeshWall w);
   /// Replace material `idx` (e.g. lower one layer's friction while a bed settles). Takes effect

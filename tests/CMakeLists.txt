@@ -11,7 +11,7 @@ interlock_test(test_shapes unit unit/shapes/test_sphere_trisphere.cpp unit/shape
 interlock_test(test_contact unit unit/contact/test_pair_table.cpp unit/contact/test_analytic.cpp
                unit/contact/test_mesh.cpp unit/contact/test_laws.cpp)
 interlock_test(test_bed unit unit/bed/test_bed.cpp)
-interlock_test(test_wheel unit unit/wheel/test_wong_reece.cpp)
+interlock_test(test_wheel unit unit/wheel/test_wong_reece.cpp unit/wheel/test_rig.cpp)
 target_compile_definitions(test_wheel PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 interlock_test(test_narrowphase_validation validation validation/test_narrowphase_scorecard.cpp)
 interlock_test(test_chung_ooi validation validation/test_chung_ooi.cpp)

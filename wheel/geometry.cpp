@@ -36,7 +36,8 @@ std::shared_ptr<TriangleMesh> makeWheelMesh(const WheelGeometry& g) {
     a = std::remainder(a, 2 * M_PI);
     return g.tie_down_patch && std::abs(a) < 0.5 * span;
   };
-  auto radiusAt = [&](double a) { return inPatch(a) ? g.radius_m - g.tie_down_depth_m : g.radius_m; };
+  const double rv = g.vertexRadius();
+  auto radiusAt = [&](double a) { return inPatch(a) ? rv - g.tie_down_depth_m : rv; };
   // Point at angle a (from +x towards +z), radius r, axial y. Rotation about +y takes +z to +x,
   // so angle a towards +z is (cos a, 0, sin a).
   auto P = [](double a, double r, double y) { return Vec3(r * std::cos(a), y, r * std::sin(a)); };
@@ -80,8 +81,8 @@ std::shared_ptr<TriangleMesh> makeWheelMesh(const WheelGeometry& g) {
   }
   if (g.tie_down_patch) {  // radial side walls of the recess
     for (double a : {-0.5 * span, 0.5 * span}) {
-      const Vec3 A = P(a, g.radius_m - g.tie_down_depth_m, -hw), B = P(a, g.radius_m, -hw), C = P(a, g.radius_m, hw),
-                 D = P(a, g.radius_m - g.tie_down_depth_m, hw);
+      const Vec3 A = P(a, rv - g.tie_down_depth_m, -hw), B = P(a, rv, -hw), C = P(a, rv, hw),
+                 D = P(a, rv - g.tie_down_depth_m, hw);
       const Vec3 into = P(a - (a > 0 ? 1 : -1) * 0.5 * span, 1, 0) - P(a, 1, 0);  // towards the recess
       if (((B - A).cross(C - A)).dot(into) > 0) quad(A, B, C, D);
       else quad(A, D, C, B);

@@ -8,6 +8,7 @@
 /// centred at angle 0 (+x, measured towards +z), with radial side walls. The mesh is a surface
 /// for contact (rim, end caps, cleat tops, sides and ends), not a closed solid: cleat boxes pass
 /// into the rim, which contact does not mind; `writeStl` exports it for other codes.
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -26,6 +27,12 @@ struct WheelGeometry {
   double tie_down_span_deg = 20;
   double tie_down_depth_m = 0.004;
   void validate(const std::string& where) const;
+  /// Radius of the rim's vertices: the facetted rim (n flat facets) rolls like a circle of its
+  /// mean pivot radius, R_v sin(pi/n)/(pi/n); putting the vertices at R_v = r (pi/n)/sin(pi/n)
+  /// makes that equal to radius_m, so a rolling facetted wheel has no mean slip against the
+  /// rig's v = r omega (otherwise 0.07 % at 48 facets, enough to saturate friction on a stiff
+  /// floor).
+  double vertexRadius() const { return radius_m * (M_PI / segments) / std::sin(M_PI / segments); }
   /// Largest distance of the surface from the axis [m] (cleat tips).
   double outerRadius() const { return radius_m + (cleats > 0 ? cleat_height_m : 0.0); }
 };

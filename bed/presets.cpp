@@ -21,8 +21,8 @@ BedSpec presetBed(const std::string& name) {
     s.layers = 7;
     s.tolerance = 0.005;
   } else if (name == "quick") {
-    s.grain.size.d_m = s.grain.trisphereEquivalentDiameter(8e-3);
-    s.length_m = 0.36, s.width_m = 0.22, s.depth_m = 0.056;
+    s.grain.size.d_m = s.grain.trisphereEquivalentDiameter(9e-3);
+    s.length_m = 0.46, s.width_m = 0.22, s.depth_m = 0.06;
     s.layers = 2;
     s.tolerance = 0.01;
     s.max_settle_time_s = 1.0;  // frictionless trials creep on; 1 s of settling is rest enough here

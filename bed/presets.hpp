@@ -9,8 +9,9 @@
 ///   0.4 x 1.0 x 0.5 m domain and ~392,000 grains: with these grains (exact volume 1.40e-7 m^3)
 ///   392,000 grains at 0.62 fill 0.22 m of depth, so the bed is 0.22 m deep in a 0.5 m box.
 /// quick: the same physics (grain kind, density, modulus, friction, restitution, packing) with
-///   coarser grains (circumscribed radius 8 mm) in a 0.36 x 0.22 m box, 0.056 m deep, two layers
-///   (~2,200 grains): a bed in a few minutes on 2 cores, wide enough for the 0.16 m wheel.
+///   coarser grains (circumscribed radius 9 mm, d_eq 14.9 mm) in a 0.46 x 0.22 m box, 0.06 m
+///   deep, two layers (~2,100 grains): a bed in a few minutes on 2 cores, wide enough for the
+///   0.16 m wheel and long enough that the wheel's contact arc stays clear of the end walls.
 #include <string>
 
 #include "bed/prepare.hpp"

@@ -66,6 +66,7 @@ std::string ensureBed(const WheelRunConfig& c) {
   bed::BedReport rep;
   auto w = bed::prepareBed(s, rep, stderrProgress(s.layers));
   bed::writeBedFile(path, *w, bedReportJson(s, rep));
+  bed::writeFileAtomic(c.out_dir + "/bed.json", bedReportJson(s, rep) + "\n");
   std::cerr << "interlock wheel: bed ready: " << rep.grains << " grains, packing " << rep.packing << " in "
             << timeText(rep.wall_s) << "\n";
   return path;
@@ -153,9 +154,9 @@ CaseResult runWheelCase(const WheelRunConfig& c, const std::string& bed_path, do
       last_ck = now;
       bed::writeFileAtomic(ck, rig->checkpoint());
     }
-    if (c.stop_after_steps > 0 && rig->world().stepCount() >= c.stop_after_steps) {
+    if (c.stop_after_steps > 0 && rig->stepsTaken() >= c.stop_after_steps) {
       bed::writeFileAtomic(ck, rig->checkpoint());
-      throw StoppedEarly(label + ": stopped at step " + std::to_string(rig->world().stepCount()) +
+      throw StoppedEarly(label + ": stopped at step " + std::to_string(rig->stepsTaken()) +
                          " as asked (--stop-after-steps); checkpoint " + ck + "; continue with --resume");
     }
   }
@@ -164,7 +165,7 @@ CaseResult runWheelCase(const WheelRunConfig& c, const std::string& bed_path, do
   r.summary = rig->summary();
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.peak_rss_mb = bed::peakRssMb();
-  r.steps = rig->world().stepCount();
+  r.steps = rig->stepsTaken();
   r.grains = static_cast<int>(rig->world().state().size());
   // Outputs.
   {
@@ -202,6 +203,8 @@ CaseResult runWheelCase(const WheelRunConfig& c, const std::string& bed_path, do
 int runWheelSweep(const WheelRunConfig& c, bool resume) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::string bed_path = ensureBed(c);
+  const auto t_cases = std::chrono::steady_clock::now();
+  int ran = 0;
   std::vector<CaseResult> res;
   const int ncase = static_cast<int>(c.slips.size() * c.omegas.size());
   int k = 0;
@@ -225,9 +228,10 @@ int runWheelSweep(const WheelRunConfig& c, bool resume) {
         continue;
       }
       res.push_back(runWheelCase(c, bed_path, slip, omega, dir, resume, label));
-      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      ++ran;
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cases).count();
       std::cerr << label << " done in " << timeText(res.back().wall_s) << "; sweep about "
-                << timeText(el / k * (ncase - k)) << " left\n";
+                << timeText(el / ran * (ncase - k)) << " left\n";
     }
   // Sweep table in the `interlock table` format (plot_sweep.py and `table` read it).
   TableConfig tc;

@@ -4,7 +4,9 @@ function(interlock_test name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE interlock_studies GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  # ctest -j2 runs two test programs at once on 2 cores: OpenMP threads that spin while waiting
+  # would then fight each other (measured: a 2-thread bed test 5x slower), so they sleep.
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} ENVIRONMENT OMP_WAIT_POLICY=PASSIVE DISCOVERY_TIMEOUT 60)
 endfunction()
 
 interlock_test(test_shapes unit unit/shapes/test_sphere_trisphere.cpp unit/shapes/test_polyhedron.cpp)
@@ -16,6 +18,7 @@ target_compile_definitions(test_wheel PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SO
 interlock_test(test_narrowphase_validation validation validation/test_narrowphase_scorecard.cpp)
 interlock_test(test_chung_ooi validation validation/test_chung_ooi.cpp)
 interlock_test(test_dynamics validation validation/test_dynamics.cpp)
+interlock_test(test_wheel_bed validation validation/test_wheel_bed.cpp)
 interlock_test(test_regression regression regression/test_contact_golden.cpp)
 target_compile_definitions(test_regression PRIVATE
   INTERLOCK_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/regression/golden")
@@ -53,3 +56,8 @@ add_test(NAME cli.plot_sweep_makes_png COMMAND ${CMAKE_COMMAND}
   -DPLOT=${PROJECT_SOURCE_DIR}/studies/plot_sweep.py -DWORK=${CMAKE_CURRENT_BINARY_DIR}/plot_case
   -P ${CMAKE_CURRENT_SOURCE_DIR}/plot_case.cmake)
 set_tests_properties(cli.plot_sweep_makes_png PROPERTIES LABELS unit)
+
+# interlock bed / wheel end to end: resume equals an uninterrupted run; bad configs are named.
+add_test(NAME cli.wheel_resume_and_bad_configs COMMAND ${CMAKE_COMMAND}
+  -DCMD=${CLI} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/wheel_case -P ${CMAKE_CURRENT_SOURCE_DIR}/wheel_cli_case.cmake)
+set_tests_properties(cli.wheel_resume_and_bad_configs PROPERTIES LABELS regression)

@@ -20,7 +20,7 @@ void RigParams::validate(const std::string& where) const {
   need(load_N > 0 && load_N < 1e5, "load_N must be in (0, 1e5)");
   need(ramp_time_s > 0 && spinup_time_s >= 0 && drive_time_s > 0, "ramp_time_s and drive_time_s must be > 0, spinup_time_s >= 0");
   need(output_interval_s > 0, "output_interval_s must be > 0");
-  need(vertical_damping_Ns_m >= 0, "vertical_damping_Ns_m must be >= 0");
+  need(vertical_damping_Ns_m >= 0 && damping_window_s > 0, "vertical_damping_Ns_m must be >= 0 and damping_window_s > 0");
   need(steady_fraction > 0 && steady_fraction <= 1, "steady_fraction must be in (0, 1]");
   need(batches >= 3 && batches <= 100, "batches must be in [3, 100]");
   need(margin_m > 0, "margin_m must be > 0");
@@ -105,10 +105,12 @@ void Rig::stepOnce() {
   M.velocity = Vec3(f * p_.carriageSpeed(), 0, vz_);
   M.omega = Vec3(0, f * p_.omega_rad_s, 0);
   w_->step(1);
+  ++steps_;
   const double h = w_->dt();
   const WallLoad& F = w_->meshLoad(mesh_);
   const double m = p_.load_N / 9.81;
-  vz_ += h * (F.force.z() - loadAt(w_->time() - t0_) - p_.vertical_damping_Ns_m * vz_) / m;
+  vz_ += h * (F.force.z() - loadAt(w_->time() - t0_) - p_.vertical_damping_Ns_m * (vz_ - vz_mean_)) / m;
+  vz_mean_ += std::min(1.0, h / p_.damping_window_s) * (vz_ - vz_mean_);
   acc_dp_ += F.force.x();
   acc_fz_ += F.force.z();
   acc_tq_ -= F.torque.y();
@@ -233,8 +235,9 @@ std::string Rig::checkpoint() const {
   binio::Writer r;
   r.pod(kRigVersion);
   r.pod(p_.slip), r.pod(p_.omega_rad_s), r.pod(p_.load_N);  // fingerprint of the run
-  r.pod(mesh_), r.pod(L_), r.pod(W_), r.pod(t0_), r.pod(t_end_), r.pod(vz_);
-  r.pod(acc_dp_), r.pod(acc_fz_), r.pod(acc_tq_), r.pod(acc_n_), r.pod(next_out_), r.pod(done_);
+  r.pod(p_.grain_size_m);  // taken from the bed when the run started
+  r.pod(mesh_), r.pod(L_), r.pod(W_), r.pod(t0_), r.pod(t_end_), r.pod(vz_), r.pod(vz_mean_);
+  r.pod(acc_dp_), r.pod(acc_fz_), r.pod(acc_tq_), r.pod(acc_n_), r.pod(steps_), r.pod(next_out_), r.pod(done_);
   r.pod(surface_.x0), r.pod(surface_.x1), r.pod(surface_.y0), r.pod(surface_.y1), r.pod(surface_.nx), r.pod(surface_.ny);
   r.podVec(surface_.z);
   r.podVec(samples_);
@@ -254,11 +257,12 @@ std::unique_ptr<Rig> Rig::resume(const std::string& bytes, const std::string& sr
            "; restore the config or delete the checkpoint to start afresh");
   std::unique_ptr<Rig> g(new Rig());
   g->p_ = p;
+  g->p_.grain_size_m = r.pod<double>();
   g->w_ = std::move(b.world);
   g->mesh_ = r.pod<int>(), g->L_ = r.pod<double>(), g->W_ = r.pod<double>();
-  g->t0_ = r.pod<double>(), g->t_end_ = r.pod<double>(), g->vz_ = r.pod<double>();
+  g->t0_ = r.pod<double>(), g->t_end_ = r.pod<double>(), g->vz_ = r.pod<double>(), g->vz_mean_ = r.pod<double>();
   g->acc_dp_ = r.pod<double>(), g->acc_fz_ = r.pod<double>(), g->acc_tq_ = r.pod<double>();
-  g->acc_n_ = r.pod<long>(), g->next_out_ = r.pod<double>(), g->done_ = r.pod<bool>();
+  g->acc_n_ = r.pod<long>(), g->steps_ = r.pod<long>(), g->next_out_ = r.pod<double>(), g->done_ = r.pod<bool>();
   auto& H = g->surface_;
   H.x0 = r.pod<double>(), H.x1 = r.pod<double>(), H.y0 = r.pod<double>(), H.y1 = r.pod<double>();
   H.nx = r.pod<int>(), H.ny = r.pod<int>();

@@ -19,8 +19,10 @@
 /// Sequence: the wheel is placed with its lowest point (cleat tips) just above the surface; the
 /// load ramps from 0 to its set value over ramp_time_s (no rotation); then omega and v ramp up
 /// together over spinup_time_s and stay constant until drive_time_s has passed or the wheel
-/// reaches the end of the bed. The vertical motion obeys m dv_z/dt = Fz - load(t) - c v_z, with
-/// m = load / g (the mass that carries the load) and a light dashpot c to the carriage.
+/// reaches the end of the bed. The vertical motion obeys m dv_z/dt = Fz - load(t) - c (v_z - u),
+/// with m = load / g (the mass that carries the load) and a dashpot c acting on v_z less its own
+/// running mean u (time constant damping_window_s): it damps the bounce of the load on the bed
+/// but not a steady sinking, so Fz averages the load even while the wheel digs in.
 #include <memory>
 #include <string>
 #include <vector>
@@ -43,10 +45,11 @@ struct RigParams {
   double drive_time_s = 1.0;
   double margin_m = 0.07;                  ///< wheel centre travels in [margin, length - margin]
   double output_interval_s = 0.005;
-  /// Dashpot c to the carriage: damps the bounce of the load on the bed (c = 1000 N s/m is about
-  /// a third of critical for 11 kg on a bed of ~2e5 N/m) and biases the load by c x sinkage rate
-  /// (1 N at 1 mm/s), which vanishes in steady state; Fz is reported so the bias shows.
+  /// Dashpot c on the bounce (c = 1000 N s/m is about a third of critical for 11 kg on a bed of
+  /// ~2e5 N/m). A plain dashpot to the carriage would carry c x sinkage rate of the load (35 N at
+  /// 35 mm/s, seen at i = 0.9); acting on v_z less its running mean it carries none of it.
   double vertical_damping_Ns_m = 1000;
+  double damping_window_s = 0.05;          ///< running-mean time constant (> the bounce period)
   double steady_fraction = 0.5;            ///< average over this last fraction of the drive
   int batches = 8;                         ///< batch means for the standard errors
   double grain_size_m = 0.01;              ///< for the sinkage band and trend tolerance
@@ -86,6 +89,7 @@ class Rig {
   bool advance(long steps);
   bool done() const { return done_; }
   double progress() const;  ///< 0..1 of the planned simulated time
+  long stepsTaken() const { return steps_; }  ///< time steps since the wheel was placed
   const std::vector<Sample>& samples() const { return samples_; }
   Summary summary() const;
   World& world() { return *w_; }
@@ -109,9 +113,9 @@ class Rig {
   int mesh_ = -1;
   bed::HeightMap surface_{};
   double L_ = 0, W_ = 0;
-  double t0_ = 0, t_end_ = 0, vz_ = 0;
+  double t0_ = 0, t_end_ = 0, vz_ = 0, vz_mean_ = 0;
   double acc_dp_ = 0, acc_fz_ = 0, acc_tq_ = 0;
-  long acc_n_ = 0;
+  long acc_n_ = 0, steps_ = 0;
   double next_out_ = 0;
   bool done_ = false;
   std::vector<Sample> samples_;

@@ -35,7 +35,7 @@ struct WheelRunConfig {
   double checkpoint_every_s = 60;  ///< wall-clock seconds between checkpoints (0: off)
   int vtk_snapshots = 4;           ///< VTK snapshots per run (0: only the final state)
   int threads = 2;
-  long stop_after_steps = 0;       ///< > 0: checkpoint and stop at this step (split long runs; tests)
+  long stop_after_steps = 0;       ///< > 0: checkpoint and stop after this many wheel steps (split long runs; tests)
 };
 
 /// Thrown when a run stops early on purpose (stop_after_steps): not an error, exit code 3.

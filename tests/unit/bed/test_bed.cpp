@@ -227,13 +227,14 @@ BedSpec smallSpec(int layers, double target, int threads) {
   s.target_packing = target;
   s.tolerance = 0.012;
   s.max_trials = 5;
+  s.max_settle_time_s = 0.6;  // 10 mm-scale grains are at rest well within this
   s.threads = threads;
   return s;
 }
 }  // namespace
 
 TEST(BedPrepare, LayeredSettlingReachesTheTargetPackingInEveryLayer) {
-  const BedSpec s = smallSpec(2, 0.60, 2);
+  const BedSpec s = smallSpec(2, 0.60, 1);
   BedReport rep;
   auto w = prepareBed(s, rep);
   ASSERT_EQ(rep.layers.size(), 2u);
@@ -254,7 +255,7 @@ TEST(BedPrepare, LayeredSettlingReachesTheTargetPackingInEveryLayer) {
 }
 
 TEST(BedPrepare, UnreachableTargetIsReportedWithWhatTheLayerReached) {
-  BedSpec s = smallSpec(1, 0.72, 2);  // denser than any random packing of spheres
+  BedSpec s = smallSpec(1, 0.72, 1);  // denser than any random packing of spheres
   s.max_trials = 1;
   BedReport rep;
   prepareBed(s, rep);

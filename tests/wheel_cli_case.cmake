@@ -1,0 +1,74 @@
+# interlock bed + interlock wheel end to end on a tiny case: an interrupted and resumed run
+# equals an uninterrupted one byte for byte, and bad configs are named.
+# -DCMD=interlock -DWORK=folder
+file(REMOVE_RECURSE ${WORK})
+file(MAKE_DIRECTORY ${WORK})
+file(WRITE ${WORK}/bed.yaml "preset: quick
+bed: {name: tiny, length_m: 0.24, width_m: 0.1, depth_m: 0.03, layers: 1, closed_loop: false, seed: 3}
+grain: {shape: sphere, equivalent_diameter_m: 0.01}
+")
+execute_process(COMMAND ${CMD} bed ${WORK}/bed.yaml --out ${WORK}/bed RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT EXISTS ${WORK}/bed/bed.ilbed)
+  message(FATAL_ERROR "interlock bed failed (${rc}): ${out} ${err}")
+endif()
+file(WRITE ${WORK}/wheel.yaml "preset: quick
+bed: {file: bed/bed.ilbed}
+wheel: {radius_m: 0.05, width_m: 0.06, cleats: 12, cleat_height_m: 0.003, segments: 48}
+rig: {slips: [0.3], load_N: 20, ramp_time_s: 0.02, spinup_time_s: 0.01, drive_time_s: 0.04, margin_m: 0.06, output_interval_s: 0.002}
+output: {checkpoint_every_s: 0, vtk_snapshots: 1}
+threads: 2
+")
+execute_process(COMMAND ${CMD} wheel ${WORK}/wheel.yaml --out ${WORK}/a RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "uninterrupted run failed (${rc}): ${out} ${err}")
+endif()
+execute_process(COMMAND ${CMD} wheel ${WORK}/wheel.yaml --out ${WORK}/b --stop-after-steps 900 --threads 1
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 3 OR NOT err MATCHES "continue with --resume")
+  message(FATAL_ERROR "stop-after-steps did not stop with a checkpoint (${rc}): ${err}")
+endif()
+execute_process(COMMAND ${CMD} wheel ${WORK}/wheel.yaml --out ${WORK}/b --resume RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT err MATCHES "resuming from")
+  message(FATAL_ERROR "resume failed (${rc}): ${out} ${err}")
+endif()
+foreach(f series.csv contacts.csv)
+  file(READ ${WORK}/a/slip_+0.300_w2.00/${f} A)
+  file(READ ${WORK}/b/slip_+0.300_w2.00/${f} B)
+  if(NOT A STREQUAL B)
+    message(FATAL_ERROR "${f} of the resumed run differs from the uninterrupted run")
+  endif()
+endforeach()
+foreach(f summary.json sweep.csv)
+  if(NOT EXISTS ${WORK}/b/slip_+0.300_w2.00/summary.json OR NOT EXISTS ${WORK}/b/sweep.csv)
+    message(FATAL_ERROR "missing output ${f}")
+  endif()
+endforeach()
+file(READ ${WORK}/a/slip_+0.300_w2.00/summary.json SA)
+file(READ ${WORK}/b/slip_+0.300_w2.00/summary.json SB)
+string(REGEX MATCH "\"dp_N\": [^,]*" DA "${SA}")
+string(REGEX MATCH "\"dp_N\": [^,]*" DB "${SB}")
+if(NOT DA STREQUAL DB OR DA STREQUAL "")
+  message(FATAL_ERROR "summary DP differs: ${DA} vs ${DB}")
+endif()
+# Bad configs: the file, the field and the fix.
+file(WRITE ${WORK}/bad1.yaml "bed: {file: bed/bed.ilbed}\nrig: {slips: [0.3, 1.5]}\n")
+execute_process(COMMAND ${CMD} wheel ${WORK}/bad1.yaml RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT err MATCHES "bad1.yaml: field 'rig.slips'")
+  message(FATAL_ERROR "slip out of range not named: ${err}")
+endif()
+file(WRITE ${WORK}/bad2.yaml "bed: {file: bed/bed.ilbed}\nrig: {slipz: [0.3]}\n")
+execute_process(COMMAND ${CMD} wheel ${WORK}/bad2.yaml RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT err MATCHES "slipz")
+  message(FATAL_ERROR "unknown key not named: ${err}")
+endif()
+file(WRITE ${WORK}/bad3.yaml "bed: {file: no_such.ilbed}\n")
+execute_process(COMMAND ${CMD} wheel ${WORK}/bad3.yaml RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT err MATCHES "no_such.ilbed: cannot open the bed file")
+  message(FATAL_ERROR "missing bed file not named: ${err}")
+endif()
+file(WRITE ${WORK}/corrupt.ilbed "ILBED\r\n\x1a junk")
+file(WRITE ${WORK}/bad4.yaml "bed: {file: corrupt.ilbed}\n")
+execute_process(COMMAND ${CMD} wheel ${WORK}/bad4.yaml RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT err MATCHES "corrupt.ilbed")
+  message(FATAL_ERROR "corrupt bed file not named: ${err}")
+endif()

@@ -254,9 +254,79 @@ int runWheelSweep(const WheelRunConfig& c, bool resume) {
   }
   writeTable(tc, rows);
   if (rows.size() > 1) runPlot("plot_sweep.py", {c.out_dir + "/sweep.png", tc.json_path});
+  if (c.omegas.size() > 1) {
+    // Rate check (Johnson et al. Fig. 4): each slip at every omega against the first omega.
+    std::ostringstream rc;
+    rc << "# rate check: change from omega = " << c.omegas.front() << " rad/s on the same bed\n"
+       << "slip,omega_rad_s,dp_N,dp_se_N,sinkage_m,sinkage_se_m,ddp_N,ddp_se_N,dsinkage_m,dsinkage_se_m\n";
+    std::printf("rate check (change from omega = %.2f rad/s):\n", c.omegas.front());
+    for (const auto& r : res)
+      for (const auto& b : res)
+        if (b.slip == r.slip && b.omega_rad_s == c.omegas.front()) {
+          const auto &S = r.summary, &B = b.summary;
+          rc << S.slip << "," << r.omega_rad_s << "," << S.dp_N << "," << S.dp_se_N << "," << S.sinkage_m << ","
+             << S.sinkage_se_m << "," << S.dp_N - B.dp_N << "," << std::hypot(S.dp_se_N, B.dp_se_N) << ","
+             << S.sinkage_m - B.sinkage_m << "," << std::hypot(S.sinkage_se_m, B.sinkage_se_m) << "\n";
+          if (r.omega_rad_s != c.omegas.front())
+            std::printf("  slip %.2f omega %.2f: dDP %+.2f +- %.2f N, dsinkage %+.2f +- %.2f mm\n", S.slip, r.omega_rad_s,
+                        S.dp_N - B.dp_N, std::hypot(S.dp_se_N, B.dp_se_N), 1e3 * (S.sinkage_m - B.sinkage_m),
+                        1e3 * std::hypot(S.sinkage_se_m, B.sinkage_se_m));
+        }
+    bed::writeFileAtomic(c.out_dir + "/rate_check.csv", rc.str());
+  }
   const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("sweep of %d cases in %s (bed %s); wrote %s/sweep.csv, sweep.json, sweep.png\n", ncase,
               timeText(el).c_str(), bed_path.c_str(), c.out_dir.c_str());
+  return 0;
+}
+
+int runWheelConvergence(const WheelRunConfig& base, double slip) {
+  struct Variant {
+    std::string name;
+    double length = 1, width = 1, depth = 1, dt = 1;
+  };
+  const std::vector<Variant> vars = {{"baseline"}, {"length x1.5", 1.5}, {"width x1.5", 1, 1.5},
+                                     {"depth x1.5", 1, 1, 1.5}, {"dt x0.5", 1, 1, 1, 0.5}};
+  std::vector<CaseResult> res;
+  std::string bed_base;
+  for (const auto& v : vars) {
+    WheelRunConfig c = base;
+    const std::string tag = v.name == "baseline" ? "baseline" : v.name.substr(0, v.name.find(' '));
+    c.out_dir = base.out_dir + "/convergence/" + tag;
+    if (v.length != 1 || v.width != 1 || v.depth != 1) {
+      if (!base.bed_file.empty())
+        throw std::invalid_argument("wheel-convergence varies the bed: give a bed spec in the config, not a bed file");
+      c.bed_spec.length_m *= v.length, c.bed_spec.width_m *= v.width, c.bed_spec.depth_m *= v.depth;
+      c.bed_spec.name += "-" + tag;
+    }
+    // The wheel starts the same distance from the bed's start; a longer bed only moves the far end.
+    c.rig.dt_scale = v.dt;
+    const std::string bed = (v.dt != 1 && !bed_base.empty()) ? bed_base : ensureBed(c);
+    if (v.name == "baseline") bed_base = bed;
+    res.push_back(runWheelCase(c, bed, slip, c.omegas.front(), c.out_dir + "/run", false, "[convergence " + v.name + "]"));
+  }
+  std::ostringstream csv, md;
+  csv << "variant,dp_N,dp_se_N,sinkage_m,sinkage_se_m,ddp_N,ddp_se_N,dsinkage_m,dsinkage_se_m,steady,wall_s\n";
+  md << "# Convergence checks at slip " << slip << "\n\nEach row changes one thing from the baseline (";
+  md << base.bed_spec.length_m << " x " << base.bed_spec.width_m << " x " << base.bed_spec.depth_m
+     << " m bed); the change in DP and sinkage is given with its standard error.\n\n"
+     << "| variant | DP [N] | sinkage [mm] | dDP [N] | dsinkage [mm] | steady | wall [s] |\n|---|---|---|---|---|---|---|\n";
+  const auto& B = res.front().summary;
+  for (size_t k = 0; k < res.size(); ++k) {
+    const auto& S = res[k].summary;
+    const double ddp = S.dp_N - B.dp_N, edp = std::hypot(S.dp_se_N, B.dp_se_N);
+    const double dsk = S.sinkage_m - B.sinkage_m, esk = std::hypot(S.sinkage_se_m, B.sinkage_se_m);
+    csv << vars[k].name << "," << S.dp_N << "," << S.dp_se_N << "," << S.sinkage_m << "," << S.sinkage_se_m << "," << ddp
+        << "," << edp << "," << dsk << "," << esk << "," << S.steady << "," << res[k].wall_s << "\n";
+    char row[256];
+    std::snprintf(row, sizeof row, "| %s | %.2f +- %.2f | %.2f +- %.2f | %+.2f +- %.2f | %+.2f +- %.2f | %s | %.0f |\n",
+                  vars[k].name.c_str(), S.dp_N, S.dp_se_N, 1e3 * S.sinkage_m, 1e3 * S.sinkage_se_m, ddp, edp, 1e3 * dsk,
+                  1e3 * esk, S.steady ? "yes" : "no", res[k].wall_s);
+    md << row;
+  }
+  bed::writeFileAtomic(base.out_dir + "/convergence.csv", csv.str());
+  bed::writeFileAtomic(base.out_dir + "/convergence.md", md.str());
+  std::cout << md.str();
   return 0;
 }
 

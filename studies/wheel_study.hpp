@@ -32,6 +32,11 @@ CaseResult runWheelCase(const WheelRunConfig& c, const std::string& bed_path, do
 /// All slips x omegas of the config; writes the sweep outputs; returns 0.
 int runWheelSweep(const WheelRunConfig& c, bool resume);
 
+/// Convergence checks at one slip: the baseline, then bed length, width and depth x1.5 (each a
+/// new bed of the same spec otherwise) and the time step x0.5, each varied once; writes
+/// convergence.csv and convergence.md with the change in DP and sinkage and its standard error.
+int runWheelConvergence(const WheelRunConfig& c, double slip);
+
 /// summary.json text of a case.
 std::string caseJson(const CaseResult& r, const WheelRunConfig& c);
 

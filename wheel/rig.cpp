@@ -24,6 +24,7 @@ void RigParams::validate(const std::string& where) const {
   need(steady_fraction > 0 && steady_fraction <= 1, "steady_fraction must be in (0, 1]");
   need(batches >= 3 && batches <= 100, "batches must be in [3, 100]");
   need(margin_m > 0, "margin_m must be > 0");
+  need(dt_scale > 0.05 && dt_scale <= 1, "dt_scale must be in (0.05, 1]");
   wheel_material.validate(where + ": wheel material");
 }
 
@@ -75,6 +76,7 @@ Rig::Rig(std::unique_ptr<World> bed, const RigParams& p, double L, double W) : p
   mw.mesh = mesh;
   mw.X.position_m = Vec3(p_.margin_m, 0.5 * W, top + rout + 5e-4);
   mw.material = w_->addMaterial(p_.wheel_material);
+  if (p_.dt_scale != 1.0) w_->setTimeStep(w_->dt() * p_.dt_scale);
   mesh_ = w_->addMesh(mw);
   t0_ = w_->time();
   const double v = p_.carriageSpeed(), travel = L - 2 * p_.margin_m;

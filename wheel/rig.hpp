@@ -51,6 +51,7 @@ struct RigParams {
   double vertical_damping_Ns_m = 1000;
   double damping_window_s = 0.05;          ///< running-mean time constant (> the bounce period)
   double steady_fraction = 0.5;            ///< average over this last fraction of the drive
+  double dt_scale = 1.0;                   ///< time step = dt_scale x the bed's (convergence checks)
   int batches = 8;                         ///< batch means for the standard errors
   double grain_size_m = 0.01;              ///< for the sinkage band and trend tolerance
   void validate(const std::string& where) const;

@@ -104,7 +104,10 @@ int main(int argc, char** argv) {
   wh->add_option("--out", wh_out, "output folder");
   wh->add_option("--threads", wh_threads, "OpenMP threads");
   wh->add_flag("--resume", wh_resume, "continue from checkpoints; skip finished cases");
-  wh->add_option("--stop-after-steps", wh_stop, "checkpoint and stop at this step (split long runs into jobs)");
+  wh->add_option("--stop-after-steps", wh_stop, "checkpoint and stop after this many wheel steps (split long runs into jobs)");
+  bool wh_conv = false;
+  wh->add_flag("--convergence", wh_conv,
+               "convergence checks at the first slip: bed length, width, depth x1.5 and dt x0.5, each once");
 
   CLI11_PARSE(app, argc, argv);
   auto bedSpec = [&]() {
@@ -209,6 +212,7 @@ int main(int argc, char** argv) {
       if (!wh_out.empty()) c.out_dir = wh_out;
       if (wh_threads > 0) c.threads = wh_threads;
       c.stop_after_steps = wh_stop;
+      if (wh_conv) return studies::runWheelConvergence(c, c.slips.front());
       try {
         return studies::runWheelSweep(c, wh_resume);
       } catch (const studies::StoppedEarly& e) {

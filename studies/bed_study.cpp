@@ -94,12 +94,13 @@ std::string fmt(const char* f, double v) {
 
 void writeText(const std::string& path, const std::string& s) { bed::writeFileAtomic(path, s); }
 
+}  // namespace
+
 std::string timeText(double s) {
   if (s < 120) return fmt("%.0f s", s);
   if (s < 7200) return fmt("%.1f min", s / 60);
   return fmt("%.1f h", s / 3600);
 }
-}  // namespace
 
 std::string bedSpecJson(const bed::BedSpec& s) { return specToJson(s).dump(2); }
 std::string bedReportJson(const bed::BedSpec& s, const bed::BedReport& r) {

@@ -27,13 +27,6 @@ std::string readFile(const std::string& p) {
   s << f.rdbuf();
   return s.str();
 }
-std::string timeText(double s) {
-  char b[32];
-  if (s < 120) std::snprintf(b, sizeof b, "%.0f s", s);
-  else if (s < 7200) std::snprintf(b, sizeof b, "%.1f min", s / 60);
-  else std::snprintf(b, sizeof b, "%.1f h", s / 3600);
-  return b;
-}
 std::string caseName(double slip, double omega) {
   char b[64];
   std::snprintf(b, sizeof b, "slip_%+.3f_w%.2f", slip, omega);

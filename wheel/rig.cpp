@@ -23,7 +23,7 @@ void RigParams::validate(const std::string& where) const {
   need(vertical_damping_Ns_m >= 0 && damping_window_s > 0, "vertical_damping_Ns_m must be >= 0 and damping_window_s > 0");
   need(steady_fraction > 0 && steady_fraction <= 1, "steady_fraction must be in (0, 1]");
   need(batches >= 3 && batches <= 100, "batches must be in [3, 100]");
-  need(margin_m > 0, "margin_m must be > 0");
+  need(margin_m > 0 && start_x_m >= 0, "margin_m must be > 0 and start_x_m >= 0");
   need(dt_scale > 0.05 && dt_scale <= 1, "dt_scale must be in (0.05, 1]");
   wheel_material.validate(where + ": wheel material");
 }
@@ -57,7 +57,9 @@ Rig::Rig(std::unique_ptr<World> bed, const RigParams& p, double L, double W) : p
   surface_ = bed::heightMap(*w_, 0, L, 0, W, nx, ny);
   auto mesh = p_.mesh ? p_.mesh : std::shared_ptr<const TriangleMesh>(makeWheelMesh(p_.geometry));
   const double rout = meshOuterRadius(*mesh);
-  if (2 * p_.margin_m >= L) throw std::invalid_argument("rig: margin_m leaves no travel in a bed of length " + std::to_string(L));
+  const double x0 = p_.startX();
+  if (x0 + p_.margin_m >= L)
+    throw std::invalid_argument("rig: start_x_m + margin_m leave no travel in a bed of length " + std::to_string(L));
   // Highest grain top under the wheel's footprint: the wheel starts 0.5 mm above it.
   double top = -std::numeric_limits<double>::infinity();
   const double hw = 0.5 * p_.geometry.width_m;
@@ -65,8 +67,8 @@ Rig::Rig(std::unique_ptr<World> bed, const RigParams& p, double L, double W) : p
     for (int ix = 0; ix < nx; ++ix) {
       const double x = (ix + 0.5) * L / nx, y = (iy + 0.5) * W / ny;
       const double z = surface_.z[iy * nx + ix];
-      if (std::abs(x - p_.margin_m) <= 0.5 * p_.geometry.radius_m && std::abs(y - 0.5 * W) <= hw) {
-        const double dx = x - p_.margin_m, dz = rout - std::sqrt(std::max(0.0, rout * rout - dx * dx));
+      if (std::abs(x - x0) <= 0.5 * p_.geometry.radius_m && std::abs(y - 0.5 * W) <= hw) {
+        const double dx = x - x0, dz = rout - std::sqrt(std::max(0.0, rout * rout - dx * dx));
         top = std::max(top, z - dz);  // the rim curves up away from its lowest point
       }
     }
@@ -74,12 +76,12 @@ Rig::Rig(std::unique_ptr<World> bed, const RigParams& p, double L, double W) : p
   MeshWall mw;
   mw.name = "wheel";
   mw.mesh = mesh;
-  mw.X.position_m = Vec3(p_.margin_m, 0.5 * W, top + rout + 5e-4);
+  mw.X.position_m = Vec3(x0, 0.5 * W, top + rout + 5e-4);
   mw.material = w_->addMaterial(p_.wheel_material);
   if (p_.dt_scale != 1.0) w_->setTimeStep(w_->dt() * p_.dt_scale);
   mesh_ = w_->addMesh(mw);
   t0_ = w_->time();
-  const double v = p_.carriageSpeed(), travel = L - 2 * p_.margin_m;
+  const double v = p_.carriageSpeed(), travel = L - x0 - p_.margin_m;
   double drive = p_.drive_time_s;
   if (v > 0) drive = std::min(drive, travel / v - 0.5 * p_.spinup_time_s);
   if (drive <= 0) throw std::invalid_argument("rig: the bed is too short for the spin-up at this speed");

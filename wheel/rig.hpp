@@ -43,7 +43,11 @@ struct RigParams {
   double ramp_time_s = 0.1;
   double spinup_time_s = 0.05;
   double drive_time_s = 1.0;
-  double margin_m = 0.07;                  ///< wheel centre travels in [margin, length - margin]
+  double margin_m = 0.07;                  ///< wheel centre travels in [start, length - margin]
+  /// Start of the wheel centre (0: margin_m). At high slip the cleats push soil backwards while
+  /// the wheel hardly advances; with the back wall close that soil jams and a grain is crushed.
+  double start_x_m = 0;
+  double startX() const { return start_x_m > 0 ? start_x_m : margin_m; }
   double output_interval_s = 0.005;
   /// Dashpot c on the bounce (c = 1000 N s/m is about a third of critical for 11 kg on a bed of
   /// ~2e5 N/m). A plain dashpot to the carriage would carry c x sinkage rate of the load (35 N at

@@ -25,11 +25,13 @@ WheelRunConfig presetWheel(const std::string& name) {
   c.rig.wheel_material.friction = 0.8;
   c.rig.grain_size_m = c.bed_spec.grain.size.d_m;
   if (name == "quick") {
-    // Wheel centre from 0.12 m to 0.34 m: a sunken wheel's contact arc reaches ~0.1 m behind
-    // it, and a grain dragged by a cleat against an end wall is crushed (the guard stops such
-    // a run: seen at i = 0.9 with a 0.07 m margin).
+    // Wheel centre from 0.18 m towards 0.34 m: at high slip the cleats push soil backwards
+    // while the wheel hardly advances, and with the back wall close that soil jammed and a
+    // grain was crushed (the guard stopped the run: seen at i = 0.9 starting at 0.07 m and at
+    // i = 0.99 starting at 0.12 m).
     c.rig.ramp_time_s = 0.08, c.rig.spinup_time_s = 0.04, c.rig.drive_time_s = 0.45;
     c.rig.margin_m = 0.12;
+    c.rig.start_x_m = 0.18;
     c.out_dir = "out/wheel-quick";
   } else {
     c.rig.ramp_time_s = 0.2, c.rig.spinup_time_s = 0.1, c.rig.drive_time_s = 3.0;
@@ -99,7 +101,7 @@ WheelRunConfig loadWheelConfig(const std::string& path) {
   if (r.has("rig")) {
     const Reader g = r.child("rig");
     g.onlyKeys({"slips", "omegas_rad_s", "load_N", "ramp_time_s", "spinup_time_s", "drive_time_s", "margin_m",
-                "output_interval_s", "vertical_damping_Ns_m", "damping_window_s", "steady_fraction", "batches"});
+                "start_x_m", "output_interval_s", "vertical_damping_Ns_m", "damping_window_s", "steady_fraction", "batches"});
     if (g.has("slips")) c.slips = g.numbers("slips", -0.999, 1, "(slip; braking < 0)");
     if (g.has("omegas_rad_s")) c.omegas = g.numbers("omegas_rad_s", 1e-3, 100, "rad/s");
     auto& p = c.rig;
@@ -108,6 +110,7 @@ WheelRunConfig loadWheelConfig(const std::string& path) {
     p.spinup_time_s = g.number("spinup_time_s", 0, 100, "s", p.spinup_time_s);
     p.drive_time_s = g.number("drive_time_s", 1e-3, 1000, "s", p.drive_time_s);
     p.margin_m = g.number("margin_m", 1e-3, 100, "m", p.margin_m);
+    p.start_x_m = g.number("start_x_m", 0, 100, "m (0: margin_m)", p.start_x_m);
     p.output_interval_s = g.number("output_interval_s", 1e-5, 10, "s", p.output_interval_s);
     p.vertical_damping_Ns_m = g.number("vertical_damping_Ns_m", 0, 1e6, "N s/m", p.vertical_damping_Ns_m);
     p.damping_window_s = g.number("damping_window_s", 1e-4, 10, "s", p.damping_window_s);

@@ -17,7 +17,8 @@ rig:
   ramp_time_s: 0.08
   spinup_time_s: 0.04
   drive_time_s: 0.45      # cut short if the wheel reaches the end of the bed
-  margin_m: 0.12
+  margin_m: 0.12          # the wheel centre stops this far from the far wall
+  start_x_m: 0.18         # and starts here (room behind for the soil high slip pushes back)
   output_interval_s: 0.005
   vertical_damping_Ns_m: 1000   # on the bounce only (v_z less its running mean)
   damping_window_s: 0.05

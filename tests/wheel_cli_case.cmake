@@ -14,7 +14,7 @@ endif()
 file(WRITE ${WORK}/wheel.yaml "preset: quick
 bed: {file: bed/bed.ilbed}
 wheel: {radius_m: 0.05, width_m: 0.06, cleats: 12, cleat_height_m: 0.003, segments: 48}
-rig: {slips: [0.3], load_N: 20, ramp_time_s: 0.02, spinup_time_s: 0.01, drive_time_s: 0.04, margin_m: 0.06, output_interval_s: 0.002}
+rig: {slips: [0.3], load_N: 20, ramp_time_s: 0.02, spinup_time_s: 0.01, drive_time_s: 0.04, margin_m: 0.06, start_x_m: 0.06, output_interval_s: 0.002}
 output: {checkpoint_every_s: 0, vtk_snapshots: 1}
 threads: 2
 ")
@@ -58,7 +58,7 @@ function(expect_config_error name text pattern)
     message(FATAL_ERROR "${name}: error not named as '${pattern}': ${err}")
   endif()
 endfunction()
-expect_config_error(bad1 "bed: {file: bed/bed.ilbed}\nrig: {slips: [0.3, 1.5]}\n" "bad1.yaml: field 'rig.slips'")
+expect_config_error(bad1 "bed: {file: bed/bed.ilbed}\nrig: {slips: [0.3, 1.5]}\n" "bad1.yaml: field 'rig.slips.1.': value 1.5")
 expect_config_error(bad2 "bed: {file: bed/bed.ilbed}\nrig: {slipz: [0.3]}\n" "slipz")
 expect_config_error(bad3 "bed: {file: no_such.ilbed}\n" "no_such.ilbed: cannot open the bed file")
 file(WRITE ${WORK}/corrupt.ilbed "ILBED\r\n\x1a junk")

@@ -177,7 +177,8 @@ int depositGrains(World& w, const BedSpec& spec, int n, double z_lo, int mat, st
   for (int k = 0; k < n; ++k) {
     const int layer = k / (nx * ny), rem = k % (nx * ny);
     Pose X;
-    // Alternate rows offset by half a spacing and a small jitter, so the deposit is not a lattice.
+    // A square lattice with a small jitter (+-2 % of the spacing). Nearly regular: frictionless
+    // monodisperse grains settling from it can order (see the Fig. 3 study's caveat).
     const double jx = rng.uniform(-0.02, 0.02) * a, jy = rng.uniform(-0.02, 0.02) * a;
     X.position_m = Vec3(ox + (rem % nx) * a + jx, oy + (rem / nx) * a + jy, z_lo + rmax + layer * a);
     std::uint64_t st = rng.next();

@@ -231,10 +231,7 @@ std::unique_ptr<World> restore(const std::string& bytes, int threads) {
 
 // Surface level: the mean top of the grains over the interior, less half a grain size.
 double surfaceLevel(const World& w, const BedSpec& spec) {
-  const double d = spec.grain.size.d_m;
-  const int nx = std::max(2, static_cast<int>(spec.length_m / d)), ny = std::max(2, static_cast<int>(spec.width_m / d));
-  const HeightMap H = heightMap(w, 0, spec.length_m, 0, spec.width_m, nx, ny);
-  return H.meanIn(d, spec.length_m - d, d, spec.width_m - d) - 0.5 * d;
+  return interiorSurface(bedHeightMap(w, spec), spec) - 0.5 * spec.grain.size.d_m;
 }
 
 Box3 interiorWindow(const BedSpec& spec, double z_lo, double z_hi) {
@@ -243,11 +240,22 @@ Box3 interiorWindow(const BedSpec& spec, double z_lo, double z_hi) {
 }
 }  // namespace
 
-void measureBed(const World& w, const BedSpec& spec, BedReport& rep) {
+HeightMap bedHeightMap(const World& w, const BedSpec& spec) {
   const double d = spec.grain.size.d_m;
   const int nx = std::max(2, static_cast<int>(spec.length_m / d)), ny = std::max(2, static_cast<int>(spec.width_m / d));
-  const HeightMap H = heightMap(w, 0, spec.length_m, 0, spec.width_m, nx, ny);
-  rep.surface_mean_m = H.meanIn(d, spec.length_m - d, d, spec.width_m - d);
+  return heightMap(w, 0, spec.length_m, 0, spec.width_m, nx, ny);
+}
+
+double interiorSurface(const HeightMap& H, const BedSpec& spec) {
+  const double d = spec.grain.size.d_m;
+  return H.meanIn(d, spec.length_m - d, d, spec.width_m - d);
+}
+
+void measureBed(const World& w, const BedSpec& spec, BedReport& rep) {
+  const double d = spec.grain.size.d_m;
+  const HeightMap H = bedHeightMap(w, spec);
+  const int nx = H.nx, ny = H.ny;
+  rep.surface_mean_m = interiorSurface(H, spec);
   double s2 = 0;
   int n = 0;
   for (int iy = 0; iy < ny; ++iy)

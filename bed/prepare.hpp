@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "bed/measure.hpp"
 #include "bed/scenes.hpp"
 #include "integrate/world.hpp"
 
@@ -114,6 +115,10 @@ int depositGrains(World& w, const BedSpec& spec, int n, double z_lo_m, int mat, 
 long settle(World& w, const BedSpec& spec, const Progress& prog = {});
 /// The layered closed loop. The returned world has every grain at run_friction.
 std::unique_ptr<World> prepareBed(const BedSpec& spec, BedReport& report, const Progress& prog = {});
+/// The bed's surface height map: cells of one grain size over the whole box floor.
+HeightMap bedHeightMap(const World& w, const BedSpec& spec);
+/// Its mean over the interior (cell centres one grain size or more from the side walls) [m].
+double interiorSurface(const HeightMap& H, const BedSpec& spec);
 /// Whole-bed measurements (packing, surface, coordination) into report.
 void measureBed(const World& w, const BedSpec& spec, BedReport& report);
 

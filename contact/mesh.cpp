@@ -10,7 +10,7 @@ namespace interlock {
 // Uniform grid over the mesh's bounding box (mesh frame). Each triangle is listed in the cells
 // it comes within half a cell diagonal of, so a query visits only cells its ball overlaps and a
 // grain far from the surface (inside the wheel's box but below the rim) costs one empty lookup.
-struct TriangleMesh::Bvh {
+struct TriangleMesh::Grid {
   Vec3 lo;
   double h = 0;
   Eigen::Array3i dims;
@@ -20,7 +20,7 @@ struct TriangleMesh::Bvh {
 
 TriangleMesh::TriangleMesh(std::vector<Vec3> v, std::vector<std::array<int, 3>> t,
                            const std::string& source)
-    : vertices_(std::move(v)), tris_(std::move(t)), bvh_(std::make_unique<Bvh>()) {
+    : vertices_(std::move(v)), tris_(std::move(t)), grid_(std::make_unique<Grid>()) {
   if (tris_.empty()) throw ShapeError(source + ": mesh has no triangles");
   for (size_t i = 0; i < vertices_.size(); ++i)
     if (!vertices_[i].allFinite())
@@ -38,7 +38,7 @@ TriangleMesh::TriangleMesh(std::vector<Vec3> v, std::vector<std::array<int, 3>> 
       throw ShapeError(source + ": triangle " + std::to_string(i) +
                        " is degenerate (zero area); remove it from the mesh");
   }
-  Bvh& G = *bvh_;
+  Grid& G = *grid_;
   Vec3 lo = Vec3::Constant(1e300), hi = -lo;
   for (const auto& t : tris_)
     for (int k = 0; k < 3; ++k) lo = lo.cwiseMin(vertices_[t[k]]), hi = hi.cwiseMax(vertices_[t[k]]);
@@ -77,7 +77,7 @@ TriangleMesh::TriangleMesh(TriangleMesh&&) noexcept = default;
 
 void TriangleMesh::candidates(const Vec3& c, double r, std::vector<int>& out) const {
   out.clear();
-  const Bvh& G = *bvh_;
+  const Grid& G = *grid_;
   // A triangle within r of c is within r + half a diagonal of the centre of the cell holding its
   // closest point, so the cells overlapped by the ball's box hold every candidate.
   const Eigen::Array3i c0 = ((c - Vec3::Constant(r) - G.lo) / G.h).array().floor().cast<int>().max(0);

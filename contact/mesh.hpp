@@ -35,10 +35,10 @@ class TriangleMesh {
   void candidates(const Vec3& centre_M, double radius_m, std::vector<int>& out) const;
 
  private:
-  struct Bvh;
+  struct Grid;
   std::vector<Vec3> vertices_;
   std::vector<std::array<int, 3>> tris_;
-  std::unique_ptr<Bvh> bvh_;
+  std::unique_ptr<Grid> grid_;  // triangle lists per cell (mesh.cpp)
 };
 
 struct MeshContactOptions {

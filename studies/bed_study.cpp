@@ -155,8 +155,8 @@ int runBed(const bed::BedSpec& spec, const std::string& out) {
     for (const auto& b : bed::packingProfile(*w, reg, bins, d / 8))
       os << b.z_lo_m << "," << b.z_hi_m << "," << b.packing << "\n";
     writeText(out + "/profile.csv", os.str());
-    const int nx = std::max(2, static_cast<int>(spec.length_m / d)), ny = std::max(2, static_cast<int>(spec.width_m / d));
-    const auto H = bed::heightMap(*w, 0, spec.length_m, 0, spec.width_m, nx, ny);
+    const auto H = bed::bedHeightMap(*w, spec);
+    const int nx = H.nx, ny = H.ny;
     std::ostringstream hs;
     hs << "x_m,y_m,z_m\n";
     for (int iy = 0; iy < ny; ++iy)
@@ -220,9 +220,8 @@ int runFig3(const bed::BedSpec& base, const std::vector<bed::GrainKind>& shapes,
       m.friction = mu;
       t->setMaterial(mat, m);
       if (mu != s.settle_friction) bed::settle(*t, s);
-      bed::BedReport rep;
-      bed::measureBed(*t, s, rep);
-      const bed::Box3 win{Vec3(d, d, 0.5 * d), Vec3(s.length_m - d, s.width_m - d, rep.surface_mean_m - d)};
+      const double surface = bed::interiorSurface(bed::bedHeightMap(*t, s), s);
+      const bed::Box3 win{Vec3(d, d, 0.5 * d), Vec3(s.length_m - d, s.width_m - d, surface - d)};
       const double phi = bed::packingBySampling(*t, win, d / 8);
       const double ws = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
       csv << bed::grainKindName(k) << "," << mu << "," << phi << "," << ws << "\n";

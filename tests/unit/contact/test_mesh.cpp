@@ -52,8 +52,8 @@ TEST(MeshContact, SphereInAConcaveCornerTouchesBothWalls) {
   EXPECT_NEAR(std::abs(out[0].normal.dot(out[1].normal)), 0.0, 1e-12);
 }
 
-TEST(MeshContact, BvhCandidatesEqualBruteForce) {
-  // A tessellated cylinder (wheel-like) and random balls: the BVH must find every triangle a
+TEST(MeshContact, GridCandidatesEqualBruteForce) {
+  // A tessellated cylinder (wheel-like) and random balls: the grid must find every triangle a
   // brute-force sphere-triangle test finds.
   std::vector<Vec3> v;
   std::vector<std::array<int, 3>> t;

@@ -1,9 +1,20 @@
 add_library(interlock_studies scorecard.cpp table.cpp bench_settle.cpp cli/contact_json.cpp
             config/yaml_check.cpp config/soil_file.cpp
-            config/bed_config.cpp bed_study.cpp config/wheel_config.cpp wheel_study.cpp)
+            config/bed_config.cpp bed_study.cpp config/wheel_config.cpp wheel_study.cpp triaxial_study.cpp
+            measured.cpp farm.cpp sweep.cpp calibrate.cpp)
 target_compile_definitions(interlock_studies PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(interlock_studies PUBLIC interlock_contact interlock_integrate interlock_bed interlock_wheel yaml-cpp
                       PRIVATE nlohmann_json::nlohmann_json)
+
+# MPI (OpenMPI) for `mpirun -n K interlock sweep`: optional, the local task farm needs none.
+find_package(MPI COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  target_link_libraries(interlock_studies PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(interlock_studies PRIVATE INTERLOCK_HAVE_MPI=1)
+  set(INTERLOCK_MPIEXEC ${MPIEXEC_EXECUTABLE} CACHE INTERNAL "")
+else()
+  message(STATUS "interlock: no MPI found; sweeps run as local jobs only (install libopenmpi-dev for mpirun)")
+endif()
 
 add_executable(interlock cli/main.cpp)
 target_link_libraries(interlock PRIVATE interlock_studies CLI11::CLI11)
@@ -12,3 +23,6 @@ if(INTERLOCK_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(benchmarks)
 endif()
+
+add_executable(interlock-peer-export peers/wheel/export_liggghts.cpp)
+target_link_libraries(interlock-peer-export PRIVATE interlock_studies)

@@ -13,11 +13,14 @@ interlock_test(test_shapes unit unit/shapes/test_sphere_trisphere.cpp unit/shape
 interlock_test(test_contact unit unit/contact/test_pair_table.cpp unit/contact/test_analytic.cpp
                unit/contact/test_mesh.cpp unit/contact/test_laws.cpp)
 interlock_test(test_bed unit unit/bed/test_bed.cpp)
+interlock_test(test_triaxial unit unit/bed/test_triaxial.cpp)
 interlock_test(test_wheel unit unit/wheel/test_wong_reece.cpp unit/wheel/test_rig.cpp)
 target_compile_definitions(test_wheel PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+interlock_test(test_studies unit unit/studies/test_measured.cpp)
 interlock_test(test_narrowphase_validation validation validation/test_narrowphase_scorecard.cpp)
 interlock_test(test_chung_ooi validation validation/test_chung_ooi.cpp)
 interlock_test(test_dynamics validation validation/test_dynamics.cpp)
+interlock_test(test_triaxial_hertz validation validation/test_triaxial_hertz.cpp)
 interlock_test(test_wheel_bed validation validation/test_wheel_bed.cpp)
 interlock_test(test_regression regression regression/test_contact_golden.cpp)
 target_compile_definitions(test_regression PRIVATE
@@ -61,3 +64,10 @@ set_tests_properties(cli.plot_sweep_makes_png PROPERTIES LABELS unit)
 add_test(NAME cli.wheel_resume_and_bad_configs COMMAND ${CMAKE_COMMAND}
   -DCMD=${CLI} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/wheel_case -P ${CMAKE_CURRENT_SOURCE_DIR}/wheel_cli_case.cmake)
 set_tests_properties(cli.wheel_resume_and_bad_configs PROPERTIES LABELS regression)
+
+# interlock sweep: local, 2-job and `mpirun -n 2` runs give the same cases; reruns keep finished
+# cases; bad sweep configs are named.
+add_test(NAME cli.sweep_parallel_mpi_resume_and_bad_configs COMMAND ${CMAKE_COMMAND}
+  -DCMD=${CLI} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/sweep_case -DMPIEXEC=${INTERLOCK_MPIEXEC}
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli_case.cmake)
+set_tests_properties(cli.sweep_parallel_mpi_resume_and_bad_configs PROPERTIES LABELS regression)

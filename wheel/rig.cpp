@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 
@@ -26,6 +27,20 @@ void RigParams::validate(const std::string& where) const {
   need(margin_m > 0 && start_x_m >= 0, "margin_m must be > 0 and start_x_m >= 0");
   need(dt_scale > 0.05 && dt_scale <= 1, "dt_scale must be in (0.05, 1]");
   wheel_material.validate(where + ": wheel material");
+  grain_contact.applied(laws::Material{}).validate(where + ": grain_contact");
+}
+
+bool GrainContact::any() const {
+  return !std::isnan(friction) || !std::isnan(rolling_friction) || !std::isnan(rolling_damping) ||
+         !std::isnan(cohesion_Jm3);
+}
+
+laws::Material GrainContact::applied(laws::Material m) const {
+  if (!std::isnan(friction)) m.friction = friction;
+  if (!std::isnan(rolling_friction)) m.rolling_friction = rolling_friction;
+  if (!std::isnan(rolling_damping)) m.rolling_damping = rolling_damping;
+  if (!std::isnan(cohesion_Jm3)) m.cohesion_Jm3 = cohesion_Jm3;
+  return m;
 }
 
 double RigParams::carriageSpeed() const {
@@ -73,6 +88,13 @@ Rig::Rig(std::unique_ptr<World> bed, const RigParams& p, double L, double W) : p
       }
     }
   if (!std::isfinite(top)) throw std::invalid_argument("rig: no grains under the wheel's start position");
+  if (p_.grain_contact.any()) {
+    // Every material a grain uses (the bed's layers); the walls' materials are left alone.
+    std::vector<char> used(w_->numMaterials(), 0);
+    for (int m : w_->state().material) used[m] = 1;
+    for (int m = 0; m < w_->numMaterials(); ++m)
+      if (used[m]) w_->setMaterial(m, p_.grain_contact.applied(w_->material(m)));
+  }
   MeshWall mw;
   mw.name = "wheel";
   mw.mesh = mesh;
@@ -232,13 +254,14 @@ Summary Rig::summary() const {
 }
 
 namespace {
-constexpr std::uint32_t kRigVersion = 1;
+constexpr std::uint32_t kRigVersion = 2;  // 2: grain contact overrides in the fingerprint
 }
 
 std::string Rig::checkpoint() const {
   binio::Writer r;
   r.pod(kRigVersion);
   r.pod(p_.slip), r.pod(p_.omega_rad_s), r.pod(p_.load_N);  // fingerprint of the run
+  r.pod(p_.grain_contact);
   r.pod(p_.grain_size_m);  // taken from the bed when the run started
   r.pod(mesh_), r.pod(L_), r.pod(W_), r.pod(t0_), r.pod(t_end_), r.pod(vz_), r.pod(vz_mean_);
   r.pod(acc_dp_), r.pod(acc_fz_), r.pod(acc_tq_), r.pod(acc_n_), r.pod(steps_), r.pod(next_out_), r.pod(done_);
@@ -259,6 +282,10 @@ std::unique_ptr<Rig> Rig::resume(const std::string& bytes, const std::string& sr
            std::to_string(load) + " N, but the config asks for slip " + std::to_string(p.slip) + ", omega " +
            std::to_string(p.omega_rad_s) + ", load " + std::to_string(p.load_N) +
            "; restore the config or delete the checkpoint to start afresh");
+  const auto gc = r.pod<GrainContact>();
+  if (std::memcmp(&gc, &p.grain_contact, sizeof gc) != 0)
+    r.fail("checkpoint was run with other grain contact parameters (grain_contact) than the config asks for; "
+           "restore the config or delete the checkpoint to start afresh");
   std::unique_ptr<Rig> g(new Rig());
   g->p_ = p;
   g->p_.grain_size_m = r.pod<double>();

@@ -23,6 +23,7 @@
 /// with m = load / g (the mass that carries the load) and a dashpot c acting on v_z less its own
 /// running mean u (time constant damping_window_s): it damps the bounce of the load on the bed
 /// but not a steady sinking, so Fz averages the load even while the wheel digs in.
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -33,8 +34,22 @@
 
 namespace interlock::wheel {
 
+/// Grain-grain contact parameters for the wheel run, replacing the bed's (NaN: keep the bed's).
+/// The bed was prepared with its own; these act from the wheel's placement on. Calibration
+/// (friction) and model extensions (rolling resistance, cohesion) change them without preparing
+/// a new bed. Walls keep their materials.
+struct GrainContact {
+  double friction = std::numeric_limits<double>::quiet_NaN();
+  double rolling_friction = std::numeric_limits<double>::quiet_NaN();  ///< mu_r, Ai et al. model C
+  double rolling_damping = std::numeric_limits<double>::quiet_NaN();   ///< eta_r of model C
+  double cohesion_Jm3 = std::numeric_limits<double>::quiet_NaN();      ///< cohesion energy density
+  bool any() const;
+  laws::Material applied(laws::Material m) const;  ///< m with the set fields replaced
+};
+
 struct RigParams {
   WheelGeometry geometry;
+  GrainContact grain_contact;
   std::shared_ptr<const TriangleMesh> mesh;  ///< optional: a wheel from STL (else the geometry's)
   double slip = 0.3;
   double omega_rad_s = 2.0;                ///< Johnson et al.'s DEM runs: 2 rad/s

@@ -15,9 +15,12 @@
 #include "studies/config/bed_config.hpp"
 #include "studies/config/wheel_config.hpp"
 #include "studies/wheel_study.hpp"
+#include "studies/sweep.hpp"
+#include "studies/calibrate.hpp"
 #include "studies/config/yaml_check.hpp"
 #include "studies/scorecard.hpp"
 #include "studies/table.hpp"
+#include "studies/triaxial_study.hpp"
 
 using namespace interlock;
 
@@ -108,6 +111,87 @@ int main(int argc, char** argv) {
   bool wh_conv = false;
   wh->add_flag("--convergence", wh_conv,
                "convergence checks at the first slip: bed length, width, depth x1.5 and dt x0.5, each once");
+
+  // interlock sweep / calibrate: many wheel cases over a task farm (local jobs or mpirun ranks).
+  auto* sw = app.add_subcommand("sweep", "wheel cases (variants x slips) in parallel or under mpirun; resumable; one report");
+  std::string sw_cfg, sw_out;
+  int sw_jobs = 0, sw_threads = 0;
+  sw->add_option("CONFIG", sw_cfg, "sweep config (YAML); see studies/configs/sweep_shapes.yaml")->required();
+  sw->add_option("--jobs", sw_jobs, "cases at once on this machine (default: the config's; ignored under mpirun)");
+  sw->add_option("--threads", sw_threads, "OpenMP threads per case");
+  sw->add_option("--out", sw_out, "output folder (default: the config's)");
+  auto* sy = app.add_subcommand("synth-data", "synthetic measured data (CSV) from a finished sweep variant plus seeded noise");
+  std::string sy_dir, sy_variant = "base", sy_out, sy_source, sy_soil = "DEM bed of the sweep's config", sy_wheel;
+  double sy_dp_sd = 2.0, sy_sink_sd_mm = 1.0;
+  std::uint64_t sy_seed = 1;
+  sy->add_option("SWEEP_DIR", sy_dir, "output folder of a finished interlock sweep")->required();
+  sy->add_option("--variant", sy_variant, "which variant (default: base)");
+  sy->add_option("--dp-sd-N", sy_dp_sd, "noise and stated spread of DP [N]");
+  sy->add_option("--sinkage-sd-mm", sy_sink_sd_mm, "noise and stated spread of sinkage [mm]");
+  sy->add_option("--seed", sy_seed, "noise seed");
+  sy->add_option("--source", sy_source, "source text for the header (default names the sweep and variant)");
+  sy->add_option("--soil", sy_soil, "soil text for the header");
+  sy->add_option("--wheel", sy_wheel, "wheel text for the header");
+  sy->add_option("--out", sy_out, "CSV to write")->required();
+  auto* cal = app.add_subcommand("calibrate", "grid over packing x friction against measured data, then prediction at the other slips");
+  std::string cal_cfg, cal_out;
+  int cal_jobs = 0, cal_threads = 0;
+  cal->add_option("CONFIG", cal_cfg, "calibration config (YAML); see studies/configs/calibrate_quick.yaml")->required();
+  cal->add_option("--jobs", cal_jobs, "cases at once on this machine (ignored under mpirun)");
+  cal->add_option("--threads", cal_threads, "OpenMP threads per case");
+  cal->add_option("--out", cal_out, "output folder (default: the config's)");
+
+  // interlock triaxial: the triaxial test per shape (bed/triaxial.hpp, studies/triaxial_study.hpp).
+  // Self-contained: its callback runs the study once parsing is done and exits with its code, so
+  // nothing else in main needs to know about it.
+  {
+    struct TriaxialOptions {
+      std::string shape = "all", preset = "quick", out = "out/triaxial";
+      int grains = 0, threads = 2;
+      double confining_kPa = 0, friction = -1, prep_friction = -1;
+      long seed = -1;
+    };
+    auto o = std::make_shared<TriaxialOptions>();
+    auto* tx = app.add_subcommand("triaxial", "triaxial compression of the bed material per grain shape (Johnson et al. Fig. 7)");
+    tx->add_option("--shape", o->shape, "sphere | trisphere | polyhedron | all")
+        ->check(CLI::IsMember({"sphere", "trisphere", "polyhedron", "all"}));
+    tx->add_option("--preset", o->preset, "quick");
+    tx->add_option("--grains", o->grains, "grains in the sample (default: the preset's)")->check(CLI::PositiveNumber);
+    tx->add_option("--confining-kPa", o->confining_kPa, "confining pressure sigma3 [kPa] (default 10)")->check(CLI::PositiveNumber);
+    tx->add_option("--friction", o->friction, "interparticle friction while shearing (default 0.8)")->check(CLI::NonNegativeNumber);
+    tx->add_option("--prep-friction", o->prep_friction, "interparticle friction while preparing (default 0.1)")
+        ->check(CLI::NonNegativeNumber);
+    tx->add_option("--out", o->out, "output folder")->default_str("out/triaxial");
+    tx->add_option("--threads", o->threads, "OpenMP threads")->check(CLI::PositiveNumber);
+    tx->add_option("--seed", o->seed, "seed of the deposit");
+    tx->callback([o]() {
+      int rc = 0;
+      try {
+        bed::TriaxialSpec s = studies::presetTriaxial(o->preset);
+        if (o->grains > 0) s.grains = o->grains;
+        if (o->confining_kPa > 0) s.confining_Pa = 1e3 * o->confining_kPa;
+        if (o->friction >= 0) s.friction = o->friction;
+        if (o->prep_friction >= 0) s.prep_friction = o->prep_friction;
+        if (o->seed >= 0) s.seed = static_cast<std::uint64_t>(o->seed);
+        s.threads = o->threads;
+        s.validate("interlock triaxial");
+        std::vector<bed::GrainKind> shapes;
+        if (o->shape == "all")
+          shapes = {bed::GrainKind::Sphere, bed::GrainKind::TriSphere, bed::GrainKind::Polyhedron};
+        else
+          shapes = {scenes::grainKindFromName(o->shape)};
+        rc = studies::runTriaxialStudy(s, shapes, o->out);
+      } catch (const InstabilityError& e) {
+        std::cerr << "interlock: " << e.what() << "\n";
+        rc = 4;
+      } catch (const std::exception& e) {
+        std::cerr << "interlock: error: " << e.what() << "\n";
+        rc = 2;
+      }
+      std::cout.flush();
+      std::exit(rc);
+    });
+  }
 
   CLI11_PARSE(app, argc, argv);
   auto bedSpec = [&]() {
@@ -202,6 +286,29 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*bd) return studies::runBed(bedSpec(), bed_out);
+    if (*sw) {
+      auto plan = studies::loadSweepConfig(sw_cfg);
+      if (!sw_out.empty()) plan.out_dir = sw_out;
+      return studies::runSweep(plan, sw_jobs, sw_threads);
+    }
+    if (*sy) {
+      const auto v = studies::readVariant(sy_dir, sy_variant);
+      char src[512];
+      std::snprintf(src, sizeof src, "synthetic: interlock sweep %s variant %s + Gaussian noise (sd %g N, %g mm, seed %llu)",
+                    sy_dir.c_str(), sy_variant.c_str(), sy_dp_sd, sy_sink_sd_mm, static_cast<unsigned long long>(sy_seed));
+      const auto d = studies::synthesize(v, sy_dp_sd, 1e-3 * sy_sink_sd_mm, sy_seed,
+                                         {{"wheel", sy_wheel.empty() ? "the sweep's wheel" : sy_wheel},
+                                          {"soil", sy_soil},
+                                          {"source", sy_source.empty() ? std::string(src) : sy_source}});
+      bed::writeFileAtomic(sy_out, studies::measuredCsv(d));
+      std::printf("wrote %s: %zu slips\n", sy_out.c_str(), d.points.size());
+      return 0;
+    }
+    if (*cal) {
+      auto c = studies::loadCalibrationConfig(cal_cfg);
+      if (!cal_out.empty()) c.out_dir = cal_out;
+      return studies::runCalibration(c, cal_jobs, cal_threads);
+    }
     if (*wh) {
       if (!wh_cfg.empty() && !wh_preset.empty()) throw std::invalid_argument("give a CONFIG or --preset, not both");
       auto c = wh_cfg.empty() ? studies::presetWheel(wh_preset.empty() ? "quick" : wh_preset) : studies::loadWheelConfig(wh_cfg);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 
 #include "bed/presets.hpp"
 #include "contact/mesh_io.hpp"
@@ -54,9 +55,10 @@ bool flag(const Reader& r, const std::string& k, bool fallback) {
 }
 }  // namespace
 
-WheelRunConfig loadWheelConfig(const std::string& path) {
-  const Reader r = Reader::load(path);
-  r.onlyKeys({"preset", "bed", "wheel", "rig", "contact", "output", "threads"});
+WheelRunConfig loadWheelConfig(const std::string& path) { return loadWheelConfig(Reader::load(path), path); }
+
+WheelRunConfig loadWheelConfig(const Reader& r, const std::string& path) {
+  r.onlyKeys({"preset", "bed", "wheel", "rig", "contact", "grain_contact", "output", "threads"});
   WheelRunConfig c;
   try {
     c = presetWheel(r.text("preset", "quick"));
@@ -129,6 +131,16 @@ WheelRunConfig loadWheelConfig(const std::string& path) {
     m.E_Pa = k.number("wheel_E_Pa", 1e5, 1e13, "Pa", m.E_Pa);
     m.nu = k.number("wheel_poisson", 0, 0.5, "(ratio)", m.nu);
     m.restitution = k.number("wheel_restitution", 0.01, 1, "(coefficient)", m.restitution);
+  }
+  if (r.has("grain_contact")) {
+    const Reader k = r.child("grain_contact");
+    k.onlyKeys({"friction", "rolling_friction", "rolling_damping", "cohesion_Jm3"});
+    auto& g = c.rig.grain_contact;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    g.friction = k.number("friction", 0, 5, "(coefficient)", nan);
+    g.rolling_friction = k.number("rolling_friction", 0, 1, "(coefficient mu_r)", nan);
+    g.rolling_damping = k.number("rolling_damping", 0, 10, "(ratio eta_r)", nan);
+    g.cohesion_Jm3 = k.number("cohesion_Jm3", 0, 1e9, "J/m^3", nan);
   }
   if (r.has("output")) {
     const Reader o = r.child("output");

@@ -10,6 +10,8 @@
 ///   rig:    {slips: [..], omegas_rad_s: [..], load_N, ramp_time_s, spinup_time_s, drive_time_s,
 ///            margin_m, output_interval_s, vertical_damping_Ns_m, steady_fraction, batches}
 ///   contact: {wheel_friction, wheel_E_Pa, wheel_poisson, wheel_restitution}
+///   grain_contact: {friction, rolling_friction, rolling_damping, cohesion_Jm3}   # for the run;
+///           the bed keeps the parameters it was prepared with until the wheel is placed
 ///   output: {dir, checkpoint_every_s, vtk_snapshots}
 ///   threads: 2
 #include <stdexcept>
@@ -17,6 +19,7 @@
 #include <vector>
 
 #include "bed/prepare.hpp"
+#include "studies/config/yaml_check.hpp"
 #include "wheel/rig.hpp"
 
 namespace interlock::studies {
@@ -47,5 +50,8 @@ struct StoppedEarly : std::runtime_error {
 WheelRunConfig presetWheel(const std::string& name);
 /// Reads and validates a config; relative paths are relative to the config's folder.
 WheelRunConfig loadWheelConfig(const std::string& path);
+/// The same from a parsed node (a sweep's base config with a variant's overrides merged in);
+/// `path` resolves relative paths, `r.file()` names the source in messages.
+WheelRunConfig loadWheelConfig(const yamlcheck::Reader& r, const std::string& path);
 
 }  // namespace interlock::studies

@@ -1,0 +1,13 @@
+# interlock sweep studies/configs/sweep_shapes.yaml — the shape comparison: the quick preset's
+# slip sweep on matched beds of spheres, tri-spheres and polyhedra. Matched: the same box,
+# layers, seed and volume-equivalent grain size (14.9 mm, the quick tri-sphere's), each bed
+# brought to the same target packing (0.62 +- 0.01) by the closed loop; then the same wheel,
+# load and run friction. One table and one plot: out/sweep-shapes/report.md.
+base: wheel_quick.yaml
+variants:
+  - {name: sphere, set: {bed: {grain: {shape: sphere}}}}
+  - {name: trisphere, set: {bed: {grain: {shape: trisphere}}}}
+  - {name: polyhedron, set: {bed: {grain: {shape: polyhedron}}}}
+output: {dir: ../../out/sweep-shapes}
+jobs: 2        # two cases at a time on 2 cores, one thread each
+threads: 1

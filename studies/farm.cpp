@@ -1,0 +1,191 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "studies/farm.hpp"
+
+#include <sys/mman.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <stdexcept>
+#include <vector>
+
+#include "studies/bed_study.hpp"
+
+#ifdef INTERLOCK_HAVE_MPI
+#include <mpi.h>
+#endif
+
+namespace interlock::studies {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+void progressLine(const std::string& what, int done, int n, Clock::time_point t0) {
+  const double el = std::chrono::duration<double>(Clock::now() - t0).count();
+  std::fprintf(stderr, "[%s] %d of %d done in %s, about %s left\n", what.c_str(), done, n, timeText(el).c_str(),
+               timeText(done > 0 ? el * (n - done) / done : 0).c_str());
+}
+
+/// Runs a task, turning an escaped exception into a failure (the task should report its own).
+bool guarded(const std::function<bool(int)>& task, int i, const std::string& what) {
+  try {
+    return task(i);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "[%s] task %d failed: %s\n", what.c_str(), i, e.what());
+    return false;
+  }
+}
+
+class LocalFarm final : public Farm {
+ public:
+  explicit LocalFarm(int jobs) : jobs_(jobs) {}
+  bool root() const override { return true; }
+  int workers() const override { return jobs_; }
+  std::string describe() const override {
+    return jobs_ == 1 ? "1 job (in this process)" : std::to_string(jobs_) + " jobs (processes) on this machine";
+  }
+  int run(int n, const std::function<bool(int)>& task, const std::string& what) override {
+    const auto t0 = Clock::now();
+    if (n <= 0) return 0;
+    if (jobs_ == 1) {
+      int failed = 0;
+      for (int i = 0; i < n; ++i) {
+        if (!guarded(task, i, what)) ++failed;
+        progressLine(what, i + 1, n, t0);
+      }
+      return failed;
+    }
+    struct Shared {
+      std::atomic<int> next, done, failed;
+    };
+    void* mem = mmap(nullptr, sizeof(Shared), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+    if (mem == MAP_FAILED) throw std::runtime_error("Farm: cannot map shared memory for the task counter");
+    auto* sh = new (mem) Shared{};
+    sh->next = 0, sh->done = 0, sh->failed = 0;
+    std::fflush(stdout), std::fflush(stderr);
+    std::cout.flush(), std::cerr.flush();
+    const int nw = std::min(jobs_, n);
+    std::vector<pid_t> kids;
+    for (int k = 0; k < nw; ++k) {
+      const pid_t pid = fork();
+      if (pid < 0) throw std::runtime_error("Farm: fork failed (too many processes?)");
+      if (pid == 0) {
+        for (int i; (i = sh->next.fetch_add(1)) < n;) {
+          if (!guarded(task, i, what)) sh->failed.fetch_add(1);
+          progressLine(what, sh->done.fetch_add(1) + 1, n, t0);
+        }
+        std::cout.flush(), std::cerr.flush();
+        std::fflush(nullptr);
+        _exit(0);  // not exit(): the parent's atexit handlers and static destructors are not ours to run
+      }
+      kids.push_back(pid);
+    }
+    bool died = false;
+    for (pid_t p : kids) {
+      int st = 0;
+      waitpid(p, &st, 0);
+      if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
+        died = true;
+        std::fprintf(stderr, "[%s] a worker process ended abnormally (%s %d)\n", what.c_str(),
+                     WIFSIGNALED(st) ? "signal" : "status", WIFSIGNALED(st) ? WTERMSIG(st) : WEXITSTATUS(st));
+      }
+    }
+    int failed = sh->failed.load();
+    // A dead worker's task never reached 'done'.
+    if (died) failed += n - sh->done.load();
+    munmap(mem, sizeof(Shared));
+    return failed;
+  }
+
+ private:
+  int jobs_;
+};
+
+#ifdef INTERLOCK_HAVE_MPI
+class MpiFarm final : public Farm {
+ public:
+  MpiFarm() {
+    int provided = 0;
+    MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+    MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  }
+  ~MpiFarm() override { MPI_Finalize(); }
+  bool root() const override { return rank_ == 0; }
+  int workers() const override { return size_; }
+  std::string describe() const override { return "MPI, " + std::to_string(size_) + " ranks (this is rank " + std::to_string(rank_) + ")"; }
+  int run(int n, const std::function<bool(int)>& task, const std::string& what) override {
+    const auto t0 = Clock::now();
+    int* base = nullptr;
+    MPI_Win win;
+    // Counters on rank 0: next task, tasks done.
+    MPI_Win_allocate(rank_ == 0 ? 2 * sizeof(int) : 0, sizeof(int), MPI_INFO_NULL, MPI_COMM_WORLD, &base, &win);
+    if (rank_ == 0) {
+      MPI_Win_lock(MPI_LOCK_EXCLUSIVE, 0, 0, win);
+      base[0] = 0, base[1] = 0;
+      MPI_Win_unlock(0, win);
+    }
+    MPI_Barrier(MPI_COMM_WORLD);
+    auto fetchAdd = [&](int slot) {
+      const int one = 1;
+      int old = 0;
+      MPI_Win_lock(MPI_LOCK_SHARED, 0, 0, win);
+      MPI_Fetch_and_op(&one, &old, MPI_INT, 0, slot, MPI_SUM, win);
+      MPI_Win_unlock(0, win);
+      return old;
+    };
+    int failed_here = 0;
+    for (int i; (i = fetchAdd(0)) < n;) {
+      if (!guarded(task, i, what + " rank " + std::to_string(rank_))) ++failed_here;
+      progressLine(what, fetchAdd(1) + 1, n, t0);
+    }
+    MPI_Barrier(MPI_COMM_WORLD);
+    MPI_Win_free(&win);
+    int failed = 0;
+    MPI_Allreduce(&failed_here, &failed, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+    return failed;
+  }
+
+ private:
+  int rank_ = 0, size_ = 1;
+};
+#endif
+
+/// World size announced by the launcher (OpenMPI, PMIx, Slurm), or 0 when not launched by one.
+int launcherSize() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_SIZE", "PMI_SIZE"})
+    if (const char* s = std::getenv(v)) return std::atoi(s);
+  return 0;
+}
+
+}  // namespace
+
+bool farmHasMpi() {
+#ifdef INTERLOCK_HAVE_MPI
+  return true;
+#else
+  return false;
+#endif
+}
+
+std::unique_ptr<Farm> Farm::make(int jobs) {
+  if (jobs < 1) throw std::invalid_argument("jobs must be >= 1");
+  const int ranks = launcherSize();
+  if (ranks > 1) {
+#ifdef INTERLOCK_HAVE_MPI
+    return std::make_unique<MpiFarm>();
+#else
+    throw std::runtime_error("started by an MPI launcher with " + std::to_string(ranks) +
+                             " ranks, but this build has no MPI: every rank would run every case. Install "
+                             "libopenmpi-dev (setup.sh does) and rebuild, or run without mpirun (--jobs K)");
+#endif
+  }
+  return std::make_unique<LocalFarm>(jobs);
+}
+
+}  // namespace interlock::studies

@@ -1,0 +1,476 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "studies/sweep.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "bed/bedfile.hpp"
+#include "shapes/binio.hpp"
+#include "studies/bed_study.hpp"
+#include "studies/config/yaml_check.hpp"
+#include "studies/table.hpp"
+
+namespace interlock::studies {
+
+using nlohmann::json;
+using yamlcheck::ConfigError;
+using yamlcheck::Reader;
+namespace fs = std::filesystem;
+
+std::string caseFolder(double slip, double omega) {
+  char b[64];
+  std::snprintf(b, sizeof b, "slip_%+.3f_w%.2f", slip, omega);
+  return b;
+}
+
+CaseResult readCaseSummary(const std::string& dir) {
+  const std::string p = dir + "/summary.json";
+  std::ifstream f(p);
+  if (!f) throw std::runtime_error(p + ": cannot open the case summary");
+  json j;
+  try {
+    f >> j;
+  } catch (const json::exception& e) {
+    throw std::runtime_error(p + ": not valid JSON (" + std::string(e.what()) + "); delete the case folder to rerun it");
+  }
+  CaseResult r;
+  auto& S = r.summary;
+  try {
+    S.slip = j.at("slip"), S.slip_measured = j.value("slip_measured", S.slip), S.omega_rad_s = j.at("omega_rad_s");
+    S.load_N = j.at("load_N"), S.dp_N = j.at("dp_N"), S.dp_se_N = j.at("dp_se_N");
+    S.sinkage_m = j.at("sinkage_m"), S.sinkage_se_m = j.at("sinkage_se_m");
+    S.torque_Nm = j.at("torque_Nm"), S.torque_se_Nm = j.value("torque_se_Nm", 0.0);
+    S.fz_N = j.at("fz_N"), S.fz_se_N = j.value("fz_se_N", 0.0);
+    S.steady = j.at("steady"), S.steady_note = j.value("steady_note", "");
+    S.sinkage_rate_m_s = j.value("sinkage_rate_m_s", 0.0), S.dp_rate_N_s = j.value("dp_rate_N_s", 0.0);
+    S.travel_m = j.value("travel_m", 0.0), S.samples = j.value("samples", 0);
+    r.wall_s = j.at("wall_s"), r.steps = j.at("steps"), r.grains = j.at("grains"), r.peak_rss_mb = j.at("peak_rss_mb");
+  } catch (const json::exception& e) {
+    throw std::runtime_error(p + ": a field is missing or mistyped (" + std::string(e.what()) +
+                             "); delete the case folder to rerun it");
+  }
+  r.slip = S.slip, r.omega_rad_s = S.omega_rad_s, r.dir = dir;
+  return r;
+}
+
+Misfit misfitOf(const VariantResult& v, const MeasuredData& m, const std::vector<double>& slips) {
+  Misfit f;
+  double sdp = 0, ssk = 0;
+  for (const auto& c : v.cases) {
+    if (!v.cases.empty() && c.omega_rad_s != v.cases.front().omega_rad_s) continue;
+    const MeasuredPoint* p = m.at(c.slip);
+    if (!p) continue;
+    if (!slips.empty() && std::none_of(slips.begin(), slips.end(), [&](double s) { return std::abs(s - c.slip) < 1e-9; }))
+      continue;
+    const auto& S = c.summary;
+    Misfit::Point q{c.slip, S.dp_N, p->dp_N, std::hypot(p->dp_sd_N, S.dp_se_N), S.sinkage_m, p->sinkage_m,
+                    std::hypot(p->sinkage_sd_m, S.sinkage_se_m), S.steady};
+    sdp += std::pow(q.dp_sim_N - q.dp_meas_N, 2), ssk += std::pow(q.sink_sim_m - q.sink_meas_m, 2);
+    f.chi2 += std::pow((q.dp_sim_N - q.dp_meas_N) / q.dp_sigma_N, 2) +
+              std::pow((q.sink_sim_m - q.sink_meas_m) / q.sink_sigma_m, 2);
+    f.points.push_back(q);
+  }
+  if (!f.points.empty()) {
+    f.rmse_dp_N = std::sqrt(sdp / f.points.size());
+    f.rmse_sinkage_m = std::sqrt(ssk / f.points.size());
+  }
+  f.n = 2 * static_cast<int>(f.points.size());
+  return f;
+}
+
+MeasuredData synthesize(const VariantResult& v, double dp_sd_N, double sinkage_sd_m, std::uint64_t seed,
+                        std::map<std::string, std::string> meta) {
+  if (!(dp_sd_N > 0) || !(sinkage_sd_m > 0)) throw std::invalid_argument("synthetic data: the spreads must be > 0");
+  if (v.cases.empty()) throw std::invalid_argument("synthetic data: variant '" + v.name + "' has no finished case");
+  // splitmix64 + Box-Muller: the same numbers on every platform (std::normal_distribution is not).
+  std::uint64_t x = seed;
+  auto uniform = [&]() {
+    std::uint64_t z = (x += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    z ^= z >> 31;
+    return (static_cast<double>(z >> 11) + 0.5) * 0x1.0p-53;  // in (0, 1)
+  };
+  auto gauss = [&]() { return std::sqrt(-2 * std::log(uniform())) * std::cos(2 * M_PI * uniform()); };
+  MeasuredData d;
+  d.meta = std::move(meta);
+  d.load_N = v.cases.front().summary.load_N;
+  for (const auto& c : v.cases) {
+    if (c.omega_rad_s != v.cases.front().omega_rad_s) continue;
+    MeasuredPoint p;
+    p.slip = c.slip;
+    p.dp_N = c.summary.dp_N + dp_sd_N * gauss();
+    p.sinkage_m = c.summary.sinkage_m + sinkage_sd_m * gauss();
+    p.dp_sd_N = dp_sd_N, p.sinkage_sd_m = sinkage_sd_m;
+    d.points.push_back(p);
+  }
+  std::sort(d.points.begin(), d.points.end(), [](auto& a, auto& b) { return a.slip < b.slip; });
+  return d;
+}
+
+VariantResult readVariant(const std::string& dir, const std::string& variant) {
+  const std::string p = dir + "/sweep.json";
+  std::ifstream f(p);
+  if (!f) throw std::runtime_error(p + ": cannot open (give the output folder of a finished interlock sweep)");
+  json j;
+  try {
+    f >> j;
+  } catch (const json::exception& e) {
+    throw std::runtime_error(p + ": not valid JSON (" + std::string(e.what()) + ")");
+  }
+  std::string names;
+  for (const auto& v : j.at("variants")) {
+    names += (names.empty() ? "" : ", ") + v.at("name").get<std::string>();
+    if (v.at("name") != variant) continue;
+    VariantResult r;
+    r.name = variant;
+    r.complete = v.value("complete", true);
+    for (const auto& c : v.at("cases")) r.cases.push_back(readCaseSummary(c.at("dir").get<std::string>()));
+    return r;
+  }
+  throw std::runtime_error(p + ": no variant '" + variant + "' (it has: " + names + ")");
+}
+
+namespace {
+
+std::string relativeTo(const std::string& cfg, const std::string& p) {
+  if (p.empty() || fs::path(p).is_absolute()) return p;
+  return (fs::path(cfg).parent_path() / p).lexically_normal().string();
+}
+
+/// Maps merge key by key (recursively); anything else in `over` replaces.
+YAML::Node mergeYaml(const YAML::Node& base, const YAML::Node& over) {
+  if (!base.IsMap() || !over.IsMap()) return YAML::Clone(over);
+  YAML::Node out = YAML::Clone(base);
+  for (const auto& kv : over) {
+    const std::string k = kv.first.as<std::string>();
+    const YAML::Node cur = out[k];
+    out[k] = cur.IsDefined() && !cur.IsNull() ? mergeYaml(cur, kv.second) : YAML::Clone(kv.second);
+  }
+  return out;
+}
+
+std::string hex8(std::uint64_t h) {
+  char b[20];
+  std::snprintf(b, sizeof b, "%08llx", static_cast<unsigned long long>(h & 0xffffffffULL));
+  return b;
+}
+
+}  // namespace
+
+BaseConfig readBase(const Reader& r, const std::string& path) {
+  BaseConfig b;
+  b.path = path;
+  if (r.has("base") && r.has("preset")) r.fail("preset", "give a base config or a preset, not both");
+  if (r.has("base")) {
+    b.path = relativeTo(path, r.text("base"));
+    b.text = b.path;
+    try {
+      b.node = YAML::LoadFile(b.path);
+    } catch (const YAML::BadFile&) {
+      r.fail("base", "cannot open the wheel config '" + b.path + "' (paths are relative to " + path + ")");
+    } catch (const YAML::Exception& e) {
+      throw ConfigError(b.path + ": not valid YAML (" + e.what() + ") (base of " + path + ")");
+    }
+    if (!b.node.IsMap()) throw ConfigError(b.path + ": expected a wheel config (a map of sections) (base of " + path + ")");
+  } else {
+    b.node["preset"] = r.text("preset", "quick");
+    b.text = "preset " + b.node["preset"].as<std::string>();
+  }
+  return b;
+}
+
+SweepVariant makeVariant(const std::string& path, const BaseConfig& b, const std::string& name, const YAML::Node& set) {
+  SweepVariant v;
+  v.name = name;
+  v.cfg = loadWheelConfig(Reader(path + " (variant '" + name + "' over " + b.text + ")", mergeYaml(b.node, set)), b.path);
+  v.cfg.source = path + " variant " + name;
+  return v;
+}
+
+SweepPlan loadSweepConfig(const std::string& path) {
+  const Reader r = Reader::load(path);
+  r.onlyKeys({"base", "preset", "slips", "omegas_rad_s", "measured", "variants", "output", "jobs", "threads"});
+  SweepPlan plan;
+  plan.source = path;
+  BaseConfig B = readBase(r, path);
+  YAML::Node& base = B.node;
+  if (r.has("slips")) {
+    const auto s = r.numbers("slips", -0.999, 1, "(slip; braking < 0)");
+    auto t = s;
+    std::sort(t.begin(), t.end());
+    if (std::adjacent_find(t.begin(), t.end()) != t.end()) r.fail("slips", "a slip is listed twice");
+    base["rig"]["slips"] = s;
+  }
+  if (r.has("omegas_rad_s")) base["rig"]["omegas_rad_s"] = r.numbers("omegas_rad_s", 1e-3, 100, "rad/s");
+  if (r.has("measured")) {
+    plan.measured_path = relativeTo(path, r.text("measured"));
+    readMeasured(plan.measured_path);  // a bad file is named before anything runs
+  }
+  struct Spec {
+    std::string name;
+    YAML::Node set;
+  };
+  std::vector<Spec> specs;
+  if (r.has("variants")) {
+    const YAML::Node& vs = r.node()["variants"];
+    if (!vs.IsSequence() || vs.size() == 0)
+      r.fail("variants", "give a list of {name: NAME, set: {...overrides of the base config...}}");
+    for (std::size_t k = 0; k < vs.size(); ++k) {
+      const Reader v(r.file(), vs[k], "variants." + std::to_string(k) + ".");
+      if (!vs[k].IsMap()) r.fail("variants." + std::to_string(k), "expected {name: NAME, set: {...}}");
+      v.onlyKeys({"name", "set"});
+      Spec s{v.text("name"), v.has("set") ? vs[k]["set"] : YAML::Node(YAML::NodeType::Map)};
+      if (s.name.empty() || s.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._+-") !=
+                                std::string::npos || s.name == "beds" || s.name[0] == '.')
+        v.fail("name", "'" + s.name + "' must be a folder name: letters, digits, '.', '_', '-', '+' (not 'beds')");
+      for (const auto& o : specs)
+        if (o.name == s.name) v.fail("name", "'" + s.name + "' names two variants; names must be unique");
+      if (!s.set.IsMap()) v.fail("set", "expected a map of overrides, e.g. {bed: {grain: {shape: sphere}}}");
+      specs.push_back(s);
+    }
+  } else {
+    specs.push_back({"base", YAML::Node(YAML::NodeType::Map)});
+  }
+  for (const auto& s : specs) plan.variants.push_back(makeVariant(path, B, s.name, s.set));
+  if (r.has("output")) {
+    const Reader o = r.child("output");
+    o.onlyKeys({"dir"});
+    plan.out_dir = relativeTo(path, o.text("dir"));
+  }
+  plan.jobs = static_cast<int>(r.number("jobs", 1, 1024, "(count)", 1));
+  plan.threads = static_cast<int>(r.number("threads", 0, 256, "(count; 0: the base config's)", 0));
+  return plan;
+}
+
+void planBeds(SweepPlan& plan) {
+  for (auto& v : plan.variants) {
+    v.cfg.out_dir = plan.out_dir + "/" + v.name;
+    if (!v.cfg.bed_file.empty()) {
+      v.bed_dir.clear();
+      continue;
+    }
+    const std::string spec = json::parse(bedSpecJson(v.cfg.bed_spec)).dump();
+    v.bed_dir = plan.out_dir + "/beds/" + v.cfg.bed_spec.name + "-" + hex8(binio::fnv1a(spec));
+    v.cfg.bed_file = v.bed_dir + "/bed.ilbed";
+  }
+}
+
+std::vector<VariantResult> runPlan(const SweepPlan& plan, Farm& farm) {
+  // Beds: one task per distinct bed folder.
+  std::vector<const SweepVariant*> beds;
+  for (const auto& v : plan.variants)
+    if (!v.bed_dir.empty() &&
+        std::none_of(beds.begin(), beds.end(), [&](const SweepVariant* b) { return b->bed_dir == v.bed_dir; }))
+      beds.push_back(&v);
+  const int bed_failed = farm.run(
+      static_cast<int>(beds.size()),
+      [&](int i) {
+        WheelRunConfig c = beds[i]->cfg;
+        c.bed_file.clear();
+        c.out_dir = beds[i]->bed_dir;
+        try {
+          ensureBed(c);
+        } catch (const std::exception& e) {
+          std::cerr << "[bed " << beds[i]->bed_dir << "] failed: " << e.what() << "\n";
+          return false;
+        }
+        return true;
+      },
+      "beds");
+  if (bed_failed > 0 && farm.root()) std::cerr << "interlock sweep: " << bed_failed << " bed(s) failed; their cases are skipped\n";
+  struct Case {
+    int variant;
+    double slip, omega;
+    std::string dir;
+  };
+  std::vector<Case> cases;
+  for (int k = 0; k < static_cast<int>(plan.variants.size()); ++k) {
+    const auto& c = plan.variants[k].cfg;
+    for (double omega : c.omegas)
+      for (double slip : c.slips) cases.push_back({k, slip, omega, c.out_dir + "/" + caseFolder(slip, omega)});
+  }
+  auto finished = [](const std::string& dir) {
+    return fs::exists(dir + "/summary.json") && !fs::exists(dir + "/checkpoint.ilck");
+  };
+  const int n = static_cast<int>(cases.size());
+  std::vector<char> before(n);
+  for (int i = 0; i < n; ++i) before[i] = finished(cases[i].dir);
+  farm.run(
+      n,
+      [&](int i) {
+        const Case& k = cases[i];
+        const SweepVariant& v = plan.variants[k.variant];
+        char label[160];
+        std::snprintf(label, sizeof label, "[%s slip %.2f omega %.1f]", v.name.c_str(), k.slip, k.omega);
+        if (finished(k.dir)) {
+          std::cerr << label << " finished earlier: " << k.dir << "/summary.json (kept)\n";
+          return true;
+        }
+        try {
+          if (!fs::exists(v.cfg.bed_file)) throw std::runtime_error("its bed " + v.cfg.bed_file + " is missing (the bed failed)");
+          const CaseResult r = runWheelCase(v.cfg, v.cfg.bed_file, k.slip, k.omega, k.dir, true, label);
+          fs::remove(k.dir + "/error.txt");
+          std::fprintf(stderr, "%s DP %.2f +- %.2f N, sinkage %.2f mm, %s in %s\n", label, r.summary.dp_N,
+                       r.summary.dp_se_N, 1e3 * r.summary.sinkage_m, r.summary.steady ? "steady" : "NOT steady",
+                       timeText(r.wall_s).c_str());
+        } catch (const std::exception& e) {
+          std::cerr << label << " failed: " << e.what() << "\n";
+          fs::create_directories(k.dir);
+          std::ofstream(k.dir + "/error.txt") << e.what() << "\n";
+          return false;
+        }
+        return true;
+      },
+      "cases");
+  // Every process reads the merged results back (a sweep farm shares one filesystem), so a
+  // study can decide its next cases the same way on every rank.
+  std::vector<VariantResult> out;
+  for (int k = 0; k < static_cast<int>(plan.variants.size()); ++k) {
+    VariantResult vr;
+    vr.name = plan.variants[k].name;
+    for (int i = 0; i < n; ++i)
+      if (cases[i].variant == k) {
+        if (!finished(cases[i].dir)) {
+          vr.complete = false;
+          continue;
+        }
+        vr.cases.push_back(readCaseSummary(cases[i].dir));
+        vr.cases.back().reused = before[i];
+      }
+    out.push_back(vr);
+  }
+  return out;
+}
+
+void writeSweepOutputs(const SweepPlan& plan, const std::vector<VariantResult>& res, double wall_s,
+                       const std::string& farm_text) {
+  fs::create_directories(plan.out_dir);
+  MeasuredData meas;
+  const bool have_meas = !plan.measured_path.empty();
+  if (have_meas) meas = readMeasured(plan.measured_path);
+  std::ostringstream csv, md;
+  csv.precision(10);
+  csv << "# interlock sweep " << plan.source << "; DP = soil x-force on the wheel (> 0 forward); torque = motor torque\n"
+      << "variant,slip,omega_rad_s,dp_N,dp_se_N,sinkage_m,sinkage_se_m,torque_Nm,torque_se_Nm,fz_N,steady,wall_s,steps,"
+         "grains,peak_rss_mb\n";
+  json J{{"source", plan.source}, {"farm", farm_text}, {"wall_s", wall_s}, {"variants", json::array()}};
+  std::vector<std::string> tables;
+  double case_wall = 0;
+  int ncase = 0, nreused = 0;
+  std::printf("%-14s %6s %7s %10s %9s %12s %11s %11s %8s %7s  %s\n", "variant", "omega", "slip", "DP_N", "DP_se_N",
+              "sinkage_mm", "sink_se_mm", "torque_Nm", "Fz_N", "wall_s", "steady");
+  md << "# Wheel sweep\n\n`" << plan.source << "`, run on " << farm_text << ".\n\n";
+  std::ostringstream rows_md;
+  rows_md << "| variant | slip | omega [rad/s] | DP [N] | sinkage [mm] | torque [N m] | Fz [N] | steady | wall [s] |\n"
+          << "|---|---|---|---|---|---|---|---|---|\n";
+  std::ostringstream notes;
+  for (std::size_t k = 0; k < res.size(); ++k) {
+    const auto& v = res[k];
+    const auto& cfg = plan.variants[k].cfg;
+    json jv{{"name", v.name}, {"complete", v.complete}, {"bed", cfg.bed_file}, {"cases", json::array()}};
+    std::vector<TableRow> rows;
+    for (const auto& c : v.cases) {
+      const auto& S = c.summary;
+      case_wall += c.wall_s, ++ncase, nreused += c.reused;
+      csv << v.name << "," << S.slip << "," << c.omega_rad_s << "," << S.dp_N << "," << S.dp_se_N << "," << S.sinkage_m
+          << "," << S.sinkage_se_m << "," << S.torque_Nm << "," << S.torque_se_Nm << "," << S.fz_N << "," << S.steady
+          << "," << c.wall_s << "," << c.steps << "," << c.grains << "," << c.peak_rss_mb << "\n";
+      jv["cases"].push_back({{"slip", S.slip}, {"omega_rad_s", c.omega_rad_s}, {"dp_N", S.dp_N}, {"dp_se_N", S.dp_se_N},
+                             {"sinkage_m", S.sinkage_m}, {"sinkage_se_m", S.sinkage_se_m}, {"torque_Nm", S.torque_Nm},
+                             {"torque_se_Nm", S.torque_se_Nm}, {"fz_N", S.fz_N}, {"steady", S.steady},
+                             {"steady_note", S.steady_note}, {"wall_s", c.wall_s}, {"dir", c.dir}});
+      if (c.omega_rad_s == v.cases.front().omega_rad_s)
+        rows.push_back({S.load_N, S.slip, S.dp_N, S.sinkage_m, S.torque_Nm, S.dp_se_N, S.sinkage_se_m, S.steady});
+      std::printf("%-14s %6.2f %7.3f %10.2f %9.2f %12.2f %11.2f %11.3f %8.1f %7.0f  %s\n", v.name.c_str(), c.omega_rad_s,
+                  S.slip, S.dp_N, S.dp_se_N, 1e3 * S.sinkage_m, 1e3 * S.sinkage_se_m, S.torque_Nm, S.fz_N, c.wall_s,
+                  S.steady ? "yes" : "no");
+      char row[320];
+      std::snprintf(row, sizeof row, "| %s | %.2f | %.1f | %.2f ± %.2f | %.2f ± %.2f | %.3f | %.1f | %s | %.0f |\n",
+                    v.name.c_str(), S.slip, c.omega_rad_s, S.dp_N, S.dp_se_N, 1e3 * S.sinkage_m, 1e3 * S.sinkage_se_m,
+                    S.torque_Nm, S.fz_N, S.steady ? "yes" : "no", c.wall_s);
+      rows_md << row;
+      if (!S.steady) notes << "- " << v.name << " at slip " << S.slip << ": not steady (" << S.steady_note << ")\n";
+    }
+    if (!v.complete) notes << "- " << v.name << ": some cases failed (see error.txt in their folders); rerun to retry them\n";
+    if (!rows.empty()) {
+      TableConfig tc;
+      tc.source = "dem " + v.name;
+      tc.wheel.radius_m = cfg.rig.geometry.radius_m;
+      tc.wheel.width_m = cfg.rig.geometry.width_m;
+      tc.wheel.cleat_height_m = cfg.rig.geometry.cleats > 0 ? cfg.rig.geometry.cleat_height_m : 0;
+      tc.csv_path = cfg.out_dir + "/sweep.csv";
+      tc.json_path = cfg.out_dir + "/sweep.json";
+      writeTable(tc, rows);
+      tables.push_back(tc.json_path);
+    }
+    if (have_meas) {
+      const Misfit f = misfitOf(v, meas);
+      jv["misfit"] = {{"rmse_dp_N", f.rmse_dp_N}, {"rmse_sinkage_m", f.rmse_sinkage_m}, {"chi2", f.chi2}, {"n", f.n}};
+    }
+    J["variants"].push_back(jv);
+  }
+  std::vector<std::string> args = {plan.out_dir + "/sweep.png"};
+  args.insert(args.end(), tables.begin(), tables.end());
+  if (have_meas) args.insert(args.end(), {"--measured", plan.measured_path});
+  const bool plotted = !tables.empty() && runPlot("plot_sweep.py", args);
+  char head[256];
+  std::snprintf(head, sizeof head, "%d cases (%d finished earlier and kept), %s in all, %s of case time.\n\n", ncase,
+                nreused, timeText(wall_s).c_str(), timeText(case_wall).c_str());
+  md << head;
+  if (plotted) md << "![drawbar pull and sinkage versus slip](sweep.png)\n\n";
+  md << rows_md.str() << "\nDP is the soil's x-force on the wheel (> 0 pulls forward), ± one standard error "
+     << "(batch means over the steady window); sinkage is the undisturbed surface minus the wheel's lowest point.\n";
+  if (have_meas) {
+    md << "\n## Against measured data\n\n`" << plan.measured_path << "` (source: " << meas.meta["source"]
+       << "; soil: " << meas.meta["soil"] << "; load " << meas.load_N << " N).\n\n"
+       << "| variant | slips | RMSE DP [N] | RMSE sinkage [mm] | chi2 / n |\n|---|---|---|---|---|\n";
+    for (const auto& v : res) {
+      const Misfit f = misfitOf(v, meas);
+      char row[200];
+      std::snprintf(row, sizeof row, "| %s | %zu | %.2f | %.2f | %.2f |\n", v.name.c_str(), f.points.size(), f.rmse_dp_N,
+                    1e3 * f.rmse_sinkage_m, f.n ? f.chi2 / f.n : 0.0);
+      md << row;
+    }
+    md << "\nchi2 sums squared residuals over (measured spread² + simulation SE²) for DP and sinkage.\n";
+  }
+  if (!notes.str().empty()) md << "\n## Notes\n\n" << notes.str();
+  bed::writeFileAtomic(plan.out_dir + "/sweep.csv", csv.str());
+  bed::writeFileAtomic(plan.out_dir + "/sweep.json", J.dump(1) + "\n");
+  bed::writeFileAtomic(plan.out_dir + "/report.md", md.str());
+  std::printf("sweep: %d cases in %s on %s; wrote %s/sweep.csv, sweep.json, %sreport.md\n", ncase,
+              timeText(wall_s).c_str(), farm_text.c_str(), plan.out_dir.c_str(), plotted ? "sweep.png, " : "");
+}
+
+int runSweep(SweepPlan plan, int jobs_override, int threads_override) {
+  if (jobs_override > 0) plan.jobs = jobs_override;
+  if (threads_override > 0) plan.threads = threads_override;
+  auto farm = Farm::make(plan.jobs);
+  // Several local jobs share the cores: unless told, each case gets its share of them.
+  int threads = plan.threads;
+  if (threads == 0 && farm->root() && farm->workers() > 1 && farm->describe().find("MPI") == std::string::npos)
+    threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / farm->workers());
+  for (auto& v : plan.variants)
+    if (threads > 0) v.cfg.threads = threads;
+  planBeds(plan);
+  const auto t0 = std::chrono::steady_clock::now();
+  if (farm->root())
+    std::cerr << "interlock sweep: " << plan.variants.size() << " variant(s) on " << farm->describe() << ", "
+              << plan.variants.front().cfg.threads << " thread(s) per case; results in " << plan.out_dir << "\n";
+  const auto res = runPlan(plan, *farm);
+  if (!farm->root()) return 0;  // rank 0 writes the merged outputs
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  writeSweepOutputs(plan, res, wall, farm->describe());
+  const bool ok = std::all_of(res.begin(), res.end(), [](const VariantResult& v) { return v.complete; });
+  return ok ? 0 : 6;
+}
+
+}  // namespace interlock::studies

@@ -1,0 +1,108 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// `interlock sweep SWEEP.yaml`: many wheel cases (variants x slips x omegas) run in parallel on
+/// one machine (--jobs) or as an MPI task farm (mpirun -n K), resumable, merged into one table,
+/// one plot and a Markdown report. Sweep config:
+///
+///   base: wheel_quick.yaml          # a wheel config (interlock wheel), or  preset: quick
+///   slips: [0, 0.3, 0.7]            # optional: replaces the base's rig.slips
+///   omegas_rad_s: [2]               # optional
+///   measured: data.csv              # optional: measured data (studies/measured.hpp) to compare with
+///   variants:                       # optional (default: the base alone, named 'base')
+///     - name: sphere                # a folder name: letters, digits, '.', '_', '-', '+'
+///       set: {bed: {grain: {shape: sphere}}}   # merged over the base config (maps merge, the rest replaces)
+///   output: {dir: ../../out/sweep}
+///   jobs: 2                         # cases at once on this machine (ignored under MPI: one per rank)
+///   threads: 1                      # OpenMP threads per case
+///
+/// Variants with the same bed spec share one bed (prepared once, as a task, in <dir>/beds/).
+/// Finished cases (summary.json) are kept and skipped; a case interrupted after a checkpoint
+/// resumes from it. Paths in the sweep file are relative to it; paths inside `set` relative to
+/// the base config.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "studies/config/wheel_config.hpp"
+#include "studies/config/yaml_check.hpp"
+#include "studies/farm.hpp"
+#include "studies/measured.hpp"
+#include "studies/wheel_study.hpp"
+
+namespace interlock::studies {
+
+struct SweepVariant {
+  std::string name;
+  WheelRunConfig cfg;   ///< the base with the variant's overrides; cfg.bed_file set once planned
+  std::string bed_dir;  ///< where its bed is prepared (empty: the config names a bed file)
+};
+
+struct SweepPlan {
+  std::string source;   ///< the sweep file (or what built the plan)
+  std::string out_dir = "out/sweep";
+  std::vector<SweepVariant> variants;
+  std::string measured_path;
+  int jobs = 1;
+  int threads = 0;      ///< > 0: threads per case for every variant
+};
+
+/// One variant's finished cases (first omega's row per slip for tables; all in `cases`).
+struct VariantResult {
+  std::string name;
+  std::vector<CaseResult> cases;
+  bool complete = true;  ///< every case finished
+};
+
+/// Residuals against measured data at the slips both have (first omega).
+struct Misfit {
+  struct Point {
+    double slip, dp_sim_N, dp_meas_N, dp_sigma_N, sink_sim_m, sink_meas_m, sink_sigma_m;
+    bool steady;
+  };
+  std::vector<Point> points;
+  double rmse_dp_N = 0, rmse_sinkage_m = 0;
+  double chi2 = 0;  ///< sum of squared residuals over (measured spread^2 + simulation SE^2), DP and sinkage
+  int n = 0;        ///< residuals in chi2 (2 per slip)
+};
+/// `slips` empty: every slip both have.
+Misfit misfitOf(const VariantResult& v, const MeasuredData& m, const std::vector<double>& slips = {});
+
+SweepPlan loadSweepConfig(const std::string& path);
+
+/// A sweep-like config's base wheel config (`base: FILE` or `preset: NAME`) as a YAML node.
+struct BaseConfig {
+  YAML::Node node;
+  std::string path;  ///< resolves relative paths inside the base (the config itself for a preset)
+  std::string text;  ///< names the base in messages
+};
+BaseConfig readBase(const yamlcheck::Reader& r, const std::string& path);
+/// The base with `set` merged over it (maps merge key by key, the rest replaces), validated as a
+/// wheel config; errors name `path`, the variant and the field.
+SweepVariant makeVariant(const std::string& path, const BaseConfig& base, const std::string& name, const YAML::Node& set);
+/// Assigns beds (variants with equal bed specs share one under <out>/beds/).
+void planBeds(SweepPlan& plan);
+/// Runs beds then cases on the farm. Every process gets every variant's results, read back from
+/// the case folders (cases that failed are missing and the variant marked incomplete).
+std::vector<VariantResult> runPlan(const SweepPlan& plan, Farm& farm);
+/// Writes sweep.csv/json, per-variant tables, sweep.png and report.md (root only); prints the table.
+void writeSweepOutputs(const SweepPlan& plan, const std::vector<VariantResult>& res, double wall_s,
+                       const std::string& farm_text);
+/// The whole command: 0, or 6 when some case failed (the rest are written).
+int runSweep(SweepPlan plan, int jobs_override, int threads_override);
+
+/// Synthetic "measured" data from a finished sweep variant (first omega): DP and sinkage per slip
+/// plus seeded Gaussian noise of the given standard deviations, which are written as the data's
+/// spread. For tests and studies that hide an effect in data; `meta` must name wheel, soil and
+/// source (say it is synthetic).
+MeasuredData synthesize(const VariantResult& v, double dp_sd_N, double sinkage_sd_m, std::uint64_t seed,
+                        std::map<std::string, std::string> meta);
+/// A finished sweep's variant read back from <dir>/sweep.json and its case folders.
+VariantResult readVariant(const std::string& sweep_dir, const std::string& variant);
+
+/// summary.json of a finished case back into a CaseResult.
+CaseResult readCaseSummary(const std::string& dir);
+/// A case's folder name under its variant.
+std::string caseFolder(double slip, double omega);
+
+}  // namespace interlock::studies

@@ -8,7 +8,8 @@ cd "$(dirname "$0")"
 
 PKGS=(build-essential cmake ninja-build pkg-config python3 python3-matplotlib
       libeigen3-dev libccd-dev libfcl-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
-      libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev)
+      libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+      libopenmpi-dev openmpi-bin)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -244,6 +244,10 @@ TriaxialResult runTriaxial(const TriaxialSpec& spec, const Progress& prog) {
   bs.settle_friction = spec.prep_friction;
   bs.dt_safety = spec.dt_safety;
   bs.max_settle_time_s = spec.max_settle_time_s;
+  // At rest for the deposit: KE < 1e-4 M g d (ten times the bed's threshold). The isotropic stage
+  // then loads the sample to sigma3, far above the gravity stress rho g H (~1 kPa here), and its
+  // own convergence test is what makes the sample equilibrated; settling longer only costs time.
+  bs.rest_energy = 1e-4;
   bs.seed = spec.seed;
   bs.threads = spec.threads;
   double vg = 0;

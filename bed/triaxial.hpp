@@ -102,7 +102,7 @@ struct TriaxialSpec {
   double max_iso_time_s = 0.5;     ///< per isotropic phase (simulated)
   ServoSettings servo;             ///< max_speed_m_s <= 0: chosen from the strain rate (see .cpp)
   double dt_safety = 0.2;          ///< dt = safety x smallest Rayleigh time
-  double max_settle_time_s = 1.0;  ///< gravity settling of the deposit
+  double max_settle_time_s = 0.5;  ///< gravity settling of the deposit (simulated; the fall takes ~0.25 s)
   std::uint64_t seed = 1;
   int threads = 1;
 

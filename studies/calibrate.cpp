@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -243,19 +244,62 @@ int runCalibration(CalibrationConfig c, int jobs_override, int threads_override)
         md << "\n![best fit against the measured data](fit.png)\n";
     }
   }
-  // Cost of this calibration per case, for projections.
-  double case_wall = 0, grain_steps = 0;
+  // Cost of this calibration, and the same grid projected to the paper preset (Johnson et al.'s
+  // 387,667-grain bed, 3 s drives) from the measured cost per grain-step: time step scales with
+  // grain size (Rayleigh time), bed settling with layers; an upper estimate, since the quick
+  // bed's cost is charged to all its grains for every step although early layers hold fewer.
+  double case_wall = 0, grain_steps = 0, steps_sum = 0;
   int ncase = 0;
   for (const auto& v : res)
     for (const auto& k : v.cases)
-      if (!k.reused) case_wall += k.wall_s, grain_steps += static_cast<double>(k.grains) * k.steps, ++ncase;
-  if (ncase > 0) {
+      if (!k.reused || ncase == 0)
+        case_wall += k.wall_s, grain_steps += static_cast<double>(k.grains) * k.steps, steps_sum += k.steps, ++ncase;
+  double bed_wall = 0, bed_grain_steps = 0, bed_steps = 0;
+  int nbed = 0;
+  for (const auto& v : plan.variants) {
+    if (v.bed_dir.empty()) continue;
+    std::ifstream f(v.bed_dir + "/bed.json");
+    json b;
+    try {
+      f >> b;
+      bed_wall += b.at("report").at("wall_s").get<double>();
+      bed_grain_steps += b.at("report").at("grains").get<double>() * b.at("report").at("steps").get<double>();
+      bed_steps += b.at("report").at("steps").get<double>();
+      ++nbed;
+    } catch (const std::exception&) {
+    }
+    if (nbed >= static_cast<int>(c.packings.size())) break;
+  }
+  if (ncase > 0 && grain_steps > 0) {
+    const auto& q = plan.variants.front().cfg;
+    const WheelRunConfig paper = presetWheel("paper");
     const double us = 1e6 * case_wall / grain_steps;
-    char line[256];
-    std::snprintf(line, sizeof line, "\nMeasured cost: %d cases run here, %.0f s each on average, %.3f µs per grain-step.\n",
-                  ncase, case_wall / ncase, us);
+    const double d_ratio = q.bed_spec.grain.size.d_m / paper.bed_spec.grain.size.d_m;
+    const double Tq = q.rig.ramp_time_s + q.rig.spinup_time_s + q.rig.drive_time_s;
+    const double Tp = paper.rig.ramp_time_s + paper.rig.spinup_time_s + paper.rig.drive_time_s;
+    const double Np = static_cast<double>(paper.bed_spec.grainsPerLayer()) * paper.bed_spec.layers;
+    const double t_case = 1e-6 * us * Np * (steps_sum / ncase) * (Tp / Tq) * d_ratio;
+    double t_bed = 0;
+    if (nbed > 0 && bed_grain_steps > 0)
+      t_bed = 1e-6 * (1e6 * bed_wall / bed_grain_steps) * Np * (bed_steps / nbed) *
+              (static_cast<double>(paper.bed_spec.layers) / q.bed_spec.layers) * d_ratio;
+    const int n_cases = static_cast<int>(c.packings.size() * c.frictions.size() * c.fit_slips.size() + held.size());
+    const int n_beds = static_cast<int>(c.packings.size());
+    char line[1024];
+    std::snprintf(line, sizeof line,
+                  "\nMeasured cost: %d cases, %.0f s each on average (%.3f µs per grain-step); %d beds, %.0f s each.\n\n"
+                  "Projected for the paper preset (%.0f grains, %.1f s per case, the same %d beds and %d cases): "
+                  "%.2g s per case, %.2g s per bed; on 2 cores %.2g s (%.0f days); on K nodes of 2 cores about "
+                  "ceil(%d/K) x %.2g s + ceil(%d/K) x %.2g s (K = %d: %.2g s).\n",
+                  ncase, case_wall / ncase, us, nbed, nbed ? bed_wall / nbed : 0.0, Np, Tp, n_beds, n_cases, t_case, t_bed,
+                  n_beds * t_bed + n_cases * t_case, (n_beds * t_bed + n_cases * t_case) / 86400, n_beds, t_bed, n_cases,
+                  t_case, n_cases, t_bed + t_case);
     md << line;
-    J["cost"] = {{"cases_run", ncase}, {"case_wall_s_mean", case_wall / ncase}, {"us_per_grain_step", us}};
+    J["cost"] = {{"cases_measured", ncase}, {"case_wall_s_mean", case_wall / ncase}, {"us_per_grain_step", us},
+                 {"beds_measured", nbed}, {"bed_wall_s_mean", nbed ? bed_wall / nbed : 0.0}};
+    J["paper_projection"] = {{"grains", Np}, {"case_s", t_case}, {"bed_s", t_bed}, {"cases", n_cases}, {"beds", n_beds},
+                             {"two_cores_s", n_beds * t_bed + n_cases * t_case},
+                             {"note", "from the measured cost per grain-step; dt scales with grain size; an upper estimate"}};
   }
   md << "\nchi2 sums squared DP and sinkage residuals over (measured spread² + simulation SE²) at the fit slips.\n";
   bed::writeFileAtomic(c.out_dir + "/calibration.json", J.dump(1) + "\n");

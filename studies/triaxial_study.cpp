@@ -79,12 +79,14 @@ bed::TriaxialSpec presetTriaxial(const std::string& name) {
   bed::TriaxialSpec s;
   s.name = name;
   if (name == "quick") {
-    // 600 grains: the sample is ~7-8 grains across, enough for a peak and a dilatant residual
-    // phase while the polyhedra (the slowest shape, GJK/EPA per pair) still shear to 20 % in a
-    // few minutes on 2 cores. Boundary layers are a large part of such a sample: the numbers are
-    // for comparing shapes, not for the bulk friction angle (use more grains for that).
-    s.grains = 600;
-    s.inertial_number = 2e-3;
+    // 300 grains (~6 grains across): the polyhedra (GJK/EPA per pair, ~8 ms a step for 300 on
+    // this shared 2-core VM) then take ~6 min and all three shapes ~8 min. Boundary layers are
+    // a large part of such a sample: the numbers compare shapes; they are not a bulk friction
+    // angle (use --grains 1000+ for that). I = 5e-3: with mu(I) = mu_s + (mu_2 - mu_s) /
+    // (1 + I0 / I) (GDR MiDi 2004, I0 = 0.28, mu_2 - mu_s = 0.26) the rate adds ~0.005 to the
+    // friction coefficient, ~0.3 deg, against 2.5x fewer steps than I = 2e-3.
+    s.grains = 300;
+    s.inertial_number = 5e-3;
     s.max_strain = 0.2;
     s.output_strain = 0.002;
   } else {

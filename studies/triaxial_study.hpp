@@ -11,7 +11,7 @@ namespace interlock::studies {
 
 /// Named triaxial presets. quick: the paper preset's grain size (d_eq of a tri-sphere of
 /// circumscribed radius 3.9 mm), material and run friction 0.8, sigma3 = 10 kPa, 20 % axial
-/// strain at I = 2e-3, a small sample (see the .cpp for the grain count and why). Throws
+/// strain at I = 5e-3, 300 grains (see the .cpp for why). Throws
 /// std::invalid_argument naming the choices.
 bed::TriaxialSpec presetTriaxial(const std::string& name);
 

@@ -96,6 +96,37 @@ if(NOT nkept EQUAL 3)
 endif()
 same_series(serial jobs)
 
+# Calibration plumbing: data synthesized from the mu = 0.8 variant (plus small seeded noise) is
+# best fitted by friction 0.8, not 0.3, on the same bed (copied: same spec, reused).
+execute_process(COMMAND ${CMD} synth-data ${WORK}/serial --variant mu0.8 --dp-sd-N 0.05 --sinkage-sd-mm 0.1 --seed 7
+  --out ${WORK}/synth.csv RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
+if(NOT rc EQUAL 0 OR NOT EXISTS ${WORK}/synth.csv)
+  message(FATAL_ERROR "synth-data failed (${rc}): ${o} ${e}")
+endif()
+file(WRITE ${WORK}/calib.yaml "base: wheel.yaml
+measured: synth.csv
+fit_slips: [0.1, 0.5]
+packings: [0.62]
+frictions: [0.3, 0.8]
+output: {dir: calib}
+")
+file(COPY ${WORK}/serial/beds DESTINATION ${WORK}/calib)
+execute_process(COMMAND ${CMD} calibrate ${WORK}/calib.yaml RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "calibrate failed (${rc}): ${o} ${e}")
+endif()
+if(NOT o MATCHES "Best fit: packing 0.620, friction 0.80")
+  message(FATAL_ERROR "calibration did not recover friction 0.8: ${o}")
+endif()
+if(NOT e MATCHES "reusing the bed")
+  message(FATAL_ERROR "calibration prepared its bed again instead of reusing the copied one: ${e}")
+endif()
+foreach(f calibration.csv calibration.json calibration.md)
+  if(NOT EXISTS ${WORK}/calib/${f})
+    message(FATAL_ERROR "missing calibration output ${f}")
+  endif()
+endforeach()
+
 function(expect_sweep_error name text pattern)
   file(WRITE ${WORK}/${name}.yaml "${text}")
   execute_process(COMMAND ${CMD} sweep ${WORK}/${name}.yaml RESULT_VARIABLE rc ERROR_VARIABLE err)
@@ -107,3 +138,9 @@ expect_sweep_error(bad1 "base: wheel.yaml\nvariants:\n  - {name: a}\n  - {name: 
 expect_sweep_error(bad2 "base: wheel.yaml\nvariants:\n  - {name: a, set: {rig: {slipz: [0.2]}}}\n" "bad2.yaml \\(variant 'a' over .*wheel.yaml\\).*slipz")
 expect_sweep_error(bad3 "base: no_such.yaml\n" "bad3.yaml: field 'base'.*cannot open")
 expect_sweep_error(bad4 "base: wheel.yaml\nslips: [0.2, 1.4]\n" "bad4.yaml: field 'slips.1.': value 1.4")
+file(WRITE ${WORK}/bad.csv "# wheel: w\n# load_N: 20\n# soil: s\n# source: t\nslip,dp_N,dp_sd_N,sinkage_m\n0.1,1,1,0.01\n")
+file(WRITE ${WORK}/bad5.yaml "base: wheel.yaml\nmeasured: bad.csv\npackings: [0.6]\nfrictions: [0.5]\n")
+execute_process(COMMAND ${CMD} calibrate ${WORK}/bad5.yaml RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT err MATCHES "bad.csv: line 5: column sinkage_sd_m or sinkage_sd_mm is missing")
+  message(FATAL_ERROR "bad measured data not named: ${err}")
+endif()

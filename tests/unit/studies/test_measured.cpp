@@ -16,6 +16,7 @@ using namespace interlock::studies;
 namespace fs = std::filesystem;
 
 namespace {
+// Five metadata lines: the column header is line 6, the first data row line 7.
 const char* kHeader =
     "# interlock measured wheel data v1\n# wheel: MER, r 0.13 m\n# load_N: 110\n# soil: test soil\n# source: unit test\n";
 
@@ -69,10 +70,10 @@ TEST(MeasuredData, BadFilesNameTheLineColumnAndFix) {
                 .find("column 'dp' is not known or has no unit (name it dp_N or dp_kN)"),
             std::string::npos);
   EXPECT_NE(errorOf("range.csv", H + "slip,dp_N,dp_sd_N,sinkage_m,sinkage_sd_m\n1.5,1,1,0.01,0.001\n")
-                .find("line 6: slip 1.5 is outside -1..1"),
+                .find("line 7: slip 1.5 is outside -1..1"),
             std::string::npos);
   EXPECT_NE(errorOf("dup.csv", H + "slip,dp_N,dp_sd_N,sinkage_m,sinkage_sd_m\n0.1,1,1,0.01,0.001\n0.1,2,1,0.01,0.001\n")
-                .find("line 7: slip 0.1 is listed twice (also line 6)"),
+                .find("line 8: slip 0.1 is listed twice (also line 7)"),
             std::string::npos);
   EXPECT_NE(errorOf("nan.csv", H + "slip,dp_N,dp_sd_N,sinkage_m,sinkage_sd_m\n0.1,abc,1,0.01,0.001\n")
                 .find("column 'dp_N': 'abc' is not a number"),

@@ -81,7 +81,7 @@ Vec3 TriaxialCell::stress() const {
 
 void TriaxialCell::setInwardSpeed(int k, double v) { w_.plane(first_ + k).velocity = v * inwardNormal(k); }
 
-void TriaxialCell::refreshContactScale() {
+void TriaxialCell::refreshContactScale() const {
   const auto& s = w_.state();
   if (s.size() == grains_seen_ && R_ > 0) return;
   grains_seen_ = s.size();
@@ -93,7 +93,7 @@ void TriaxialCell::refreshContactScale() {
 }
 
 double TriaxialCell::servoGain(int k, double alpha) const {
-  const_cast<TriaxialCell*>(this)->refreshContactScale();
+  refreshContactScale();
   const WallLoad& ld = w_.planeLoad(first_ + k);
   const double Fn = -ld.force.dot(inwardNormal(k));
   if (ld.contacts == 0 || !(Fn > 0) || !(R_ > 0) || !(E_star_ > 0)) return kInf;

@@ -76,10 +76,10 @@ class TriaxialCell {
  private:
   World& w_;
   int first_;
-  double E_star_ = 0, R_ = 0;  ///< grain-wall Hertz modulus [Pa] and mean grain Hertz radius [m]
-  size_t grains_seen_ = 0;
+  mutable double E_star_ = 0, R_ = 0;  ///< grain-wall Hertz modulus [Pa], mean grain Hertz radius [m]
+  mutable size_t grains_seen_ = 0;
   std::array<double, 6> v_int_{};  ///< integral terms of the servo [m/s]
-  void refreshContactScale();
+  void refreshContactScale() const;
 };
 
 struct TriaxialSpec {

@@ -20,16 +20,13 @@
 
 namespace interlock::studies {
 
+using yamlcheck::relativeTo;
 using nlohmann::json;
 using yamlcheck::ConfigError;
 using yamlcheck::Reader;
 namespace fs = std::filesystem;
 
 namespace {
-std::string relativeTo(const std::string& cfg, const std::string& p) {
-  if (p.empty() || fs::path(p).is_absolute()) return p;
-  return (fs::path(cfg).parent_path() / p).lexically_normal().string();
-}
 bool contains(const std::vector<double>& v, double x) {
   return std::any_of(v.begin(), v.end(), [&](double y) { return std::abs(x - y) < 1e-9; });
 }

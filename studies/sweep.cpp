@@ -20,6 +20,7 @@
 
 namespace interlock::studies {
 
+using yamlcheck::relativeTo;
 using nlohmann::json;
 using yamlcheck::ConfigError;
 using yamlcheck::Reader;
@@ -141,10 +142,6 @@ VariantResult readVariant(const std::string& dir, const std::string& variant) {
 
 namespace {
 
-std::string relativeTo(const std::string& cfg, const std::string& p) {
-  if (p.empty() || fs::path(p).is_absolute()) return p;
-  return (fs::path(cfg).parent_path() / p).lexically_normal().string();
-}
 
 /// Maps merge key by key (recursively); anything else in `over` replaces.
 YAML::Node mergeYaml(const YAML::Node& base, const YAML::Node& over) {
@@ -427,6 +424,43 @@ void writeSweepOutputs(const SweepPlan& plan, const std::vector<VariantResult>& 
                 nreused, timeText(wall_s).c_str(), timeText(case_wall).c_str());
   md << head;
   if (plotted) md << "![drawbar pull and sinkage versus slip](sweep.png)\n\n";
+  // Variants side by side (shape comparison): one row per slip, DP and sinkage per variant.
+  if (res.size() > 1) {
+    std::vector<double> slips;
+    for (const auto& v : res)
+      for (const auto& c : v.cases)
+        if (std::none_of(slips.begin(), slips.end(), [&](double x) { return x == c.slip; })) slips.push_back(c.slip);
+    std::sort(slips.begin(), slips.end());
+    md << "| slip |";
+    for (const auto& v : res) md << " DP " << v.name << " [N] |";
+    for (const auto& v : res) md << " sinkage " << v.name << " [mm] |";
+    md << "\n|---|";
+    for (std::size_t k = 0; k < 2 * res.size(); ++k) md << "---|";
+    md << "\n";
+    for (double sl : slips) {
+      char b[64];
+      std::snprintf(b, sizeof b, "| %.2f |", sl);
+      md << b;
+      for (int pass = 0; pass < 2; ++pass)
+        for (const auto& v : res) {
+          const CaseResult* c = nullptr;
+          for (const auto& k : v.cases)
+            if (k.slip == sl && k.omega_rad_s == v.cases.front().omega_rad_s) c = &k;
+          if (!c) {
+            md << " – |";
+            continue;
+          }
+          const auto& S = c->summary;
+          if (pass == 0)
+            std::snprintf(b, sizeof b, " %.1f ± %.1f%s |", S.dp_N, S.dp_se_N, S.steady ? "" : "*");
+          else
+            std::snprintf(b, sizeof b, " %.1f ± %.1f%s |", 1e3 * S.sinkage_m, 1e3 * S.sinkage_se_m, S.steady ? "" : "*");
+          md << b;
+        }
+      md << "\n";
+    }
+    md << "\n\* not steady (see Notes).\n\nAll cases:\n\n";
+  }
   md << rows_md.str() << "\nDP is the soil's x-force on the wheel (> 0 pulls forward), ± one standard error "
      << "(batch means over the steady window); sinkage is the undisturbed surface minus the wheel's lowest point.\n";
   if (have_meas) {

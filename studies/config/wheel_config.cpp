@@ -12,6 +12,7 @@
 
 namespace interlock::studies {
 
+using yamlcheck::relativeTo;
 using yamlcheck::ConfigError;
 using yamlcheck::Reader;
 
@@ -43,10 +44,6 @@ WheelRunConfig presetWheel(const std::string& name) {
 }
 
 namespace {
-std::string relativeTo(const std::string& cfg, const std::string& p) {
-  if (p.empty() || std::filesystem::path(p).is_absolute()) return p;
-  return (std::filesystem::path(cfg).parent_path() / p).lexically_normal().string();
-}
 bool flag(const Reader& r, const std::string& k, bool fallback) {
   if (!r.has(k)) return fallback;
   const std::string v = r.text(k);

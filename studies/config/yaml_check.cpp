@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "studies/config/yaml_check.hpp"
 
+#include <filesystem>
+
 #include <cmath>
 #include <sstream>
 
@@ -16,6 +18,11 @@ Reader Reader::load(const std::string& path) {
   } catch (const YAML::ParserException& e) {
     throw ConfigError(path + ": not valid YAML (line " + std::to_string(e.mark.line + 1) + "): " + e.msg);
   }
+}
+
+std::string relativeTo(const std::string& cfg, const std::string& p) {
+  if (p.empty() || std::filesystem::path(p).is_absolute()) return p;
+  return (std::filesystem::path(cfg).parent_path() / p).lexically_normal().string();
 }
 
 void Reader::fail(const std::string& key, const std::string& what) const {

@@ -13,6 +13,9 @@ struct ConfigError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A path named in `config_file`, relative to that file's folder (absolute paths unchanged).
+std::string relativeTo(const std::string& config_file, const std::string& path);
+
 class Reader {
  public:
   Reader(std::string file, YAML::Node node, std::string prefix = "")

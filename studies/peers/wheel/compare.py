@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Side-by-side table of the interlock and LIGGGHTS single-wheel runs (issue #5 cross-check).
 
-usage: compare.py --interlock DIR --liggghts DIR [--out DIR] [--label TEXT]
+usage: compare.py --interlock DIR --liggghts DIR [DIR ...] [--out DIR] [--label TEXT]
 
 --interlock DIR: an `interlock wheel` case folder (series.csv, summary.json).
 --liggghts DIR:  the folder interlock-peer-export wrote and LIGGGHTS ran in (params.json,
@@ -12,6 +12,10 @@ for the standard errors. Sinkage is computed for both codes by one formula: the 
 surface at the wheel's x (the rig's height map, surface.csv) minus the wheel's lowest point
 (centre z + the lowest mesh vertex at the wheel's rotation angle); for interlock it is also
 read from its own column as a check of the formula.
+More than one LIGGGHTS folder: further realisations of the same case (another MPI decomposition
+or neighbour skin changes the summation order, and the run diverges chaotically); the table then
+adds the mean over the realisations with the between-run standard deviation, which (unlike the
+batch-means SE of one run) measures run-to-run scatter of the transient.
 Writes OUT/crosscheck.csv, OUT/crosscheck.md (and OUT/crosscheck.png when matplotlib is there).
 """
 import argparse
@@ -125,10 +129,12 @@ def read_liggghts(d):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--interlock", required=True)
-    ap.add_argument("--liggghts", required=True)
+    ap.add_argument("--liggghts", required=True, nargs="+")
     ap.add_argument("--out", default=None)
     ap.add_argument("--label", default="")
     a = ap.parse_args()
+    extra = a.liggghts[1:]
+    a.liggghts = a.liggghts[0]
     out = a.out or a.liggghts
     os.makedirs(out, exist_ok=True)
     with open(os.path.join(a.liggghts, "params.json")) as f:
@@ -146,13 +152,17 @@ def main():
     for r in Iw:
         r["sink2"] = surf(r["x_m"]) - (r["z_m"] + lowest(verts, r["angle_rad"]))
 
-    Lr, loop, lwall = read_liggghts(a.liggghts)
     dt = P["dt_s"]
-    for r in Lr:
-        r["t_s"] = r["TimeStep"] * dt
-        tm = r["t_s"] - 0.5 * h  # x, z are interval means: take the angle at mid-interval
-        r["sink"] = surf(r["v_xw"]) - (r["v_zw"] + lowest(verts, angle_at(tm, P)))
-    Lw = [r for r in Lr if t0 - eps <= r["t_s"] <= t1 + eps]
+
+    def liggghts_window(d):
+        Lr, loop, lwall = read_liggghts(d)
+        for r in Lr:
+            r["t_s"] = r["TimeStep"] * dt
+            tm = r["t_s"] - 0.5 * h  # x, z are interval means: take the angle at mid-interval
+            r["sink"] = surf(r["v_xw"]) - (r["v_zw"] + lowest(verts, angle_at(tm, P)))
+        return Lr, [r for r in Lr if t0 - eps <= r["t_s"] <= t1 + eps], loop, lwall
+
+    Lr, Lw, loop, lwall = liggghts_window(a.liggghts)
     if not Lw:
         raise SystemExit("compare.py: no LIGGGHTS samples in interlock's window %.3f-%.3f s (did it run to the end?)"
                          % (t0, t1))
@@ -172,6 +182,20 @@ def main():
         rel = diff / abs(mi) if mi != 0 else float("nan")
         table.append(dict(quantity=name, unit=unit, interlock=mi, interlock_se=si, liggghts=ml, liggghts_se=sl,
                           diff=diff, diff_se=sed, rel_diff=rel, z=diff / sed if sed > 0 else float("nan")))
+    # Further LIGGGHTS realisations: mean and between-run SD over all of them (the first included).
+    reals = [Lw]
+    for d in extra:
+        reals.append(liggghts_window(d)[1])
+    multi = []
+    if extra:
+        for (name, unit, sc, ik, lk), r in zip(qty, table):
+            ms = [batch_mean_se([x[lk] * sc for x in W], nb)[0] for W in reals]
+            n = len(ms)
+            mean = sum(ms) / n
+            sd = math.sqrt(sum((x - mean) ** 2 for x in ms) / (n - 1))
+            multi.append(dict(quantity=name, unit=unit, runs=ms, mean=mean, sd=sd, interlock=r["interlock"],
+                              rel=(mean - r["interlock"]) / abs(r["interlock"]) if r["interlock"] else float("nan"),
+                              z=(r["interlock"] - mean) / (sd * math.sqrt(1 + 1.0 / n)) if sd > 0 else float("nan")))
     # Checks and context.
     mi2, _ = batch_mean_se([r["sink2"] * 1e3 for r in Iw], nb)
     vI = (Iw[-1]["x_m"] - Iw[0]["x_m"]) / (Iw[-1]["t_s"] - Iw[0]["t_s"])
@@ -181,11 +205,16 @@ def main():
 
     with open(os.path.join(out, "crosscheck.csv"), "w", newline="") as f:
         w = csv.writer(f)
+        if multi:
+            w.writerow(["# LIGGGHTS realisations:"] + [a.liggghts] + extra)
         w.writerow(["quantity", "unit", "interlock", "interlock_se", "liggghts", "liggghts_se", "diff", "diff_se",
                     "rel_diff", "z"])
         for r in table:
             w.writerow([r["quantity"], r["unit"]] + ["%.6g" % r[k] for k in
                        ("interlock", "interlock_se", "liggghts", "liggghts_se", "diff", "diff_se", "rel_diff", "z")])
+        for m in multi:
+            w.writerow([m["quantity"] + " (realisations)", m["unit"], "%.6g" % m["interlock"], "", "%.6g" % m["mean"],
+                        "%.6g" % m["sd"], "%.6g" % (m["mean"] - m["interlock"]), "", "%.6g" % m["rel"], "%.6g" % m["z"]])
     lines = []
     lines.append("# Single-wheel cross-check: interlock vs LIGGGHTS-PUBLIC 3.8.0%s\n" % (" — " + a.label if a.label else ""))
     lines.append("Slip %.2f, omega %.2f rad/s, load %.0f N, %d spheres of %.0f mm, dt %.3g s; window %.3f–%.3f s "
@@ -199,12 +228,25 @@ def main():
                      % (r["quantity"], r["unit"], r["interlock"], r["interlock_se"], r["liggghts"], r["liggghts_se"],
                         r["diff"], r["diff_se"], 100 * r["rel_diff"], r["z"]))
     lines.append("")
+    if multi:
+        lines.append("LIGGGHTS realisations (%s): each run's window mean, their mean and between-run SD; z = "
+                     "(interlock - mean) / (SD sqrt(1 + 1/n)), interlock taken as one more draw of the same scatter."
+                     % ", ".join([os.path.basename(os.path.normpath(a.liggghts))] +
+                                 [os.path.basename(os.path.normpath(d)) for d in extra]))
+        lines.append("")
+        lines.append("| quantity | interlock | LIGGGHTS runs | LIGGGHTS mean ± SD | mean vs interlock | z |")
+        lines.append("|---|---|---|---|---|---|")
+        for m in multi:
+            lines.append("| %s [%s] | %.3f | %s | %.3f ± %.3f | %+.1f %% | %+.1f |"
+                         % (m["quantity"], m["unit"], m["interlock"], ", ".join("%.2f" % x for x in m["runs"]),
+                            m["mean"], m["sd"], 100 * m["rel"], m["z"]))
+        lines.append("")
     lines.append("Checks: interlock sinkage from its own column %.3f mm, by the shared formula %.3f mm; "
                  "carriage speed in the window interlock %.4f m/s, LIGGGHTS %.4f m/s (set %.4f); "
                  "mean vertical speed interlock %+.2f mm/s, LIGGGHTS %+.2f mm/s."
                  % (table[1]["interlock"], mi2, vI, vL, P["rig"]["v_m_s"], 1e3 * zI, 1e3 * zL))
     iw = S.get("wall_s")
-    lines.append("Wall time: interlock %s (%d steps, threads per its config), LIGGGHTS %s%s."
+    lines.append("Wall time: interlock %s (%d steps), LIGGGHTS %s%s."
                  % ("%.1f s" % iw if iw is not None else "?", S.get("steps", 0),
                     "%.1f s process" % lwall if lwall is not None else "?",
                     " (loop %.1f s on %d MPI ranks)" % loop if loop else ""))

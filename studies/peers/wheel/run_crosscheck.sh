@@ -2,8 +2,10 @@
 # interlock vs LIGGGHTS single-wheel cross-check (issue #5). From the repository root:
 #   bash studies/peers/wheel/run_crosscheck.sh
 # Environment: BUILD (default build-peer: the build folder with interlock and interlock-peer-export),
-#   SLIP (0.3), OUT (out/peer-wheel), NP (LIGGGHTS MPI ranks, 2; 1 runs without mpirun),
-#   THREADS (interlock threads, 2), FRESH_BED=1 to prepare the bed again.
+#   SLIP (0.3), OUT (out/peer-wheel), NP (LIGGGHTS MPI ranks, 1 = no mpirun; 1 rank was 3.7x faster than 2 on the shared VM),
+#   THREADS (interlock threads, 1: at 2 threads on the loaded VM interlock wheel crashed, see README), FRESH_BED=1,
+#   SKINS ("0.0014 0.0016": extra LIGGGHTS realisations with another neighbour skin, i.e. another
+#   summation order; "" for none) for the run-to-run scatter.
 # Steps (one heavy process at a time): 1) sphere bed with interlock (bed_spheres.yaml), 2) export
 # it, the wheel STL and the matched parameters for LIGGGHTS, 3) interlock wheel at SLIP,
 # 4) LIGGGHTS on the exported case, 5) compare.py: the side-by-side table.
@@ -13,8 +15,8 @@ HERE=studies/peers/wheel
 BUILD=${BUILD:-build-peer}
 SLIP=${SLIP:-0.3}
 OUT=${OUT:-out/peer-wheel}
-NP=${NP:-2}
-THREADS=${THREADS:-2}
+NP=${NP:-1}
+THREADS=${THREADS:-1}
 IL=$BUILD/studies/interlock
 EX=$BUILD/studies/interlock-peer-export
 command -v liggghts >/dev/null || { echo "run_crosscheck: liggghts not found (apt-get install -y liggghts)"; exit 2; }
@@ -56,5 +58,17 @@ ICASE=$(printf "%s/interlock/slip_%+.3f_w%.2f" "$OUT" "$SLIP" 2.0)
   grep -i -m5 "warn" liggghts.out || true
 )
 
+# 4b) further LIGGGHTS realisations (same physics, another neighbour skin -> another summation order)
+REAL=()
+for sk in ${SKINS-0.0014 0.0016}; do
+  d="${LIG}_skin$sk"
+  mkdir -p "$d"
+  cp "$LIG"/{bed.data,params.json,surface.csv,wheel_mesh.stl,wheel_placed.stl,in.wheel_crosscheck} "$d/"
+  sed "s/^variable skin equal .*/variable skin equal $sk/" "$LIG/params.in" > "$d/params.in"
+  (cd "$d" && t=$(date +%s.%N) && liggghts -in in.wheel_crosscheck > liggghts.out 2>&1 &&
+   echo "$(echo "$(date +%s.%N) - $t" | bc) s, 1 MPI rank, skin $sk" > wall_s.txt)
+  REAL+=("$d")
+done
+
 # 5) table
-python3 $HERE/compare.py --interlock "$ICASE" --liggghts "$LIG" --out "$OUT/compare_slip_$SLIP" --label "slip $SLIP"
+python3 $HERE/compare.py --interlock "$ICASE" --liggghts "$LIG" "${REAL[@]}" --out "$OUT/compare_slip_$SLIP" --label "slip $SLIP"

@@ -36,6 +36,8 @@ const TriaxialResult& run(double friction, int threads) {
   if (it == cache.end()) it = cache.emplace(key, runTriaxial(smallSpec(friction, threads))).first;
   return it->second;
 }
+// One thread unless the test is about threads: 150 grains are too few to gain from a second one.
+const TriaxialResult& run(double friction) { return run(friction, 1); }
 }  // namespace
 
 TEST(TriaxialSummary, FindsPeakResidualAndDilatancyOfAKnownCurve) {
@@ -53,8 +55,10 @@ TEST(TriaxialSummary, FindsPeakResidualAndDilatancyOfAKnownCurve) {
     r.curve.push_back(s);
   }
   summariseTriaxial(r, 0.2);
-  // Smoothing over +-0.5 % strain flattens the tip of the peak by at most its slope x window.
-  EXPECT_NEAR(r.peak_strain, 0.05, 0.0021);
+  // Smoothing over +-0.5 % strain (3 samples of 0.2 %) flattens the tip of the peak by at most
+  // its slope x window, and shifts the peak of this lopsided tip towards the gentler side by less
+  // than the half-window.
+  EXPECT_NEAR(r.peak_strain, 0.05, 0.0061);
   EXPECT_NEAR(r.peak_phi_deg, 40, 2.5);
   EXPECT_LT(r.peak_phi_deg, 40 + 1e-9);
   EXPECT_NEAR(r.residual_phi_deg, 30, 1e-9);
@@ -70,7 +74,7 @@ TEST(TriaxialSummary, MobilisedFrictionAngleOfAStressRatio) {
 }
 
 TEST(Triaxial, IsotropicStageReachesTheConfiningPressure) {
-  const auto& r = run(0.5, 2);
+  const auto& r = run(0.5);
   EXPECT_TRUE(r.iso_reached);
   EXPECT_LT(r.iso_stress_error, 0.03);  // tolerance 1 % on interval means; instantaneous within 3 %
   EXPECT_GT(r.initial_packing, 0.5);
@@ -79,22 +83,27 @@ TEST(Triaxial, IsotropicStageReachesTheConfiningPressure) {
 }
 
 TEST(Triaxial, LateralServoHoldsSigma3WhileShearing) {
-  const auto& r = run(0.5, 2);
+  const auto& r = run(0.5);
   ASSERT_GE(r.curve.size(), 30u);
   EXPECT_NEAR(r.curve.back().axial_strain, 0.08, 0.003);
-  EXPECT_LT(r.sigma3_max_deviation, 0.03);
+  // 150 grains: a lateral wall has ~20 contacts, and single rearrangements move its stress by a
+  // few percent within one output interval; the servo keeps the mean on target.
+  double mean_dev = 0;
   for (const auto& s : r.curve) {
-    EXPECT_NEAR(s.sigma_x_Pa / 10e3, 1.0, 0.05) << "at e1 = " << s.axial_strain;
-    EXPECT_NEAR(s.sigma_y_Pa / 10e3, 1.0, 0.05) << "at e1 = " << s.axial_strain;
+    mean_dev += std::abs(s.sigma3_Pa / 10e3 - 1) / r.curve.size();
+    EXPECT_NEAR(s.sigma_x_Pa / 10e3, 1.0, 0.08) << "at e1 = " << s.axial_strain;
+    EXPECT_NEAR(s.sigma_y_Pa / 10e3, 1.0, 0.08) << "at e1 = " << s.axial_strain;
   }
+  EXPECT_LT(mean_dev, 0.015);
+  EXPECT_LT(r.sigma3_max_deviation, 0.06);
   // A sheared sample carries a deviatoric load: s1 well above s3.
   EXPECT_GT(r.peak_stress_ratio, 1.5);
   EXPECT_LT(r.inertial_number, 6e-3);
 }
 
 TEST(Triaxial, FrictionlessGrainsMobiliseLessFrictionThanFrictionalOnes) {
-  const auto& a = run(0.0, 2);
-  const auto& b = run(0.5, 2);
+  const auto& a = run(0.0);
+  const auto& b = run(0.5);
   // Frictionless spheres: phi of a few degrees (Peyneau & Roux 2008: sin phi ~ 0.1 at the
   // critical state); mu = 0.5: tens of degrees. A margin of 8 degrees is far from both.
   EXPECT_LT(a.peak_phi_deg + 8, b.peak_phi_deg);
@@ -104,8 +113,16 @@ TEST(Triaxial, FrictionlessGrainsMobiliseLessFrictionThanFrictionalOnes) {
 }
 
 TEST(Triaxial, SameCurveAtOneAndTwoThreads) {
-  const auto& a = run(0.5, 1);
-  const auto& b = run(0.5, 2);
+  // A smaller, shorter run: determinism needs no long curve, and two threads on 80 grains gain
+  // nothing (fork/join per step dominates), so the test only pays for it.
+  TriaxialSpec s1 = smallSpec(0.5, 1);
+  s1.grains = 80;
+  s1.max_strain = 0.03;
+  s1.output_strain = 0.001;
+  TriaxialSpec s2 = s1;
+  s2.threads = 2;
+  const TriaxialResult a = runTriaxial(s1), b = runTriaxial(s2);
+  ASSERT_GE(a.curve.size(), 25u);
   ASSERT_EQ(a.curve.size(), b.curve.size());
   for (size_t i = 0; i < a.curve.size(); ++i) {
     EXPECT_EQ(a.curve[i].sigma1_Pa, b.curve[i].sigma1_Pa) << i;

@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Cost of one `paper`-preset wheel run at full size, measured for a stated number of steps and
+# projected to the run's planned time. Preparing the paper bed properly (7 layers, closed loop)
+# is projected at ~2e5 s on 2 cores, so this measures on a stand-in of the same size: all
+# 387,667 tri-spheres deposited as one loose layer and settled only 0.01 s (dense, not at rest).
+# The wheel then runs two step counts; the difference gives the cost per step without the
+# start-up (reading the bed, height map) and the checkpoint written at the stop.
+# usage: studies/paper_cost.sh [OUT=out/paper-cost] [STEPS_A=40] [STEPS_B=140] [THREADS=2]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+OUT=${1:-out/paper-cost}
+A=${2:-40}
+B=${3:-140}
+T=${4:-2}
+CLI=./build/studies/interlock
+mkdir -p "$OUT"
+cat > "$OUT/bed.yaml" <<EOF
+preset: paper
+bed: {name: paper-standin, closed_loop: false, layers: 1}
+run: {max_settle_time_s: 0.01}
+EOF
+if [ ! -f "$OUT/bed/bed.ilbed" ]; then
+  /usr/bin/time -f "%e %M" -o "$OUT/bed.time" $CLI bed "$OUT/bed.yaml" --out "$OUT/bed" --threads "$T" || {
+    rc=$?; [ $rc -eq 5 ] || exit $rc; }  # exit 5: the (loose) layer missed the target packing: expected
+fi
+cat > "$OUT/wheel.yaml" <<EOF
+preset: paper
+bed: {file: bed/bed.ilbed}
+rig: {slips: [0.3]}
+output: {checkpoint_every_s: 0, vtk_snapshots: 0}
+threads: $T
+EOF
+run() {
+  rm -rf "$OUT/wheel-$1"
+  /usr/bin/time -f "%e %M" -o "$OUT/wheel-$1.time" $CLI wheel "$OUT/wheel.yaml" --out "$OUT/wheel-$1" \
+    --stop-after-steps "$1" 2> "$OUT/wheel-$1.log" || { rc=$?; [ $rc -eq 3 ] || { cat "$OUT/wheel-$1.log"; exit $rc; }; }
+}
+run "$A"
+run "$B"
+python3 - "$OUT" "$A" "$B" <<'EOF'
+import json, re, sys
+out, a, b = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+ta, ma = map(float, open(f"{out}/wheel-{a}.time").read().split()[-2:])
+tb, mb = map(float, open(f"{out}/wheel-{b}.time").read().split()[-2:])
+log = open(f"{out}/wheel-{b}.log").read()
+m = re.search(r"(\d+) grains, time step ([0-9.eE+-]+) s .*?; ([0-9.eE+-]+) s to simulate \((\d+) steps\)", log)
+if not m:
+    sys.exit("paper_cost: cannot read grains/dt/planned steps from " + f"{out}/wheel-{b}.log:\n" + log[:2000])
+grains, dt, planned_s, planned_steps = int(m.group(1)), float(m.group(2)), float(m.group(3)), int(m.group(4))
+per_step = (tb - ta) / (b - a)
+bed = open(f"{out}/bed.time").read().split() if __import__("os").path.exists(f"{out}/bed.time") else None
+r = {"grains": grains, "dt_s": dt, "steps_measured": [a, b], "wall_s": [ta, tb], "s_per_step": per_step,
+     "us_per_grain_step": 1e6 * per_step / grains, "peak_rss_mb": max(ma, mb) / 1024,
+     "planned_s": planned_s, "planned_steps": planned_steps,
+     "projected_run_s": per_step * planned_steps, "projected_run_h": per_step * planned_steps / 3600,
+     "standin_bed": {"wall_s": float(bed[0]), "peak_rss_mb": float(bed[1]) / 1024} if bed else None,
+     "note": "stand-in bed: one loose layer settled 0.01 s; a settled 7-layer bed has more contacts per grain"}
+json.dump(r, open(f"{out}/paper_cost.json", "w"), indent=1)
+print(json.dumps(r, indent=1))
+EOF

@@ -135,7 +135,8 @@ CaseResult runWheelCase(const WheelRunConfig& c, const std::string& bed_path, do
       std::snprintf(b, sizeof b, "/vtk_%03d", snap);
       bed::writeVtk(dir + b, rig->world());
     }
-    if (std::chrono::duration<double>(now - last_print).count() > 5) {
+    // No sample yet (a slow machine can pass 5 s before the first output interval): nothing to print.
+    if (std::chrono::duration<double>(now - last_print).count() > 5 && !rig->samples().empty()) {
       last_print = now;
       const double pr = rig->progress();
       const auto& s = rig->samples().back();

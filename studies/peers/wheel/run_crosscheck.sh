@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # interlock vs LIGGGHTS single-wheel cross-check (issue #5). From the repository root:
 #   bash studies/peers/wheel/run_crosscheck.sh
-# Environment: BUILD (default build-peer: the build folder with interlock and interlock-peer-export),
+# Environment: BUILD (default build: setup.sh builds interlock and interlock-peer-export there),
 #   SLIP (0.3), OUT (out/peer-wheel), NP (LIGGGHTS MPI ranks, 1 = no mpirun; 1 rank was 3.7x faster than 2 on the shared VM),
-#   THREADS (interlock threads, 1: at 2 threads on the loaded VM interlock wheel crashed, see README), FRESH_BED=1,
+#   THREADS (interlock threads, default 1: the figures in README.md were measured so), FRESH_BED=1,
 #   SKINS ("0.0014 0.0016": extra LIGGGHTS realisations with another neighbour skin, i.e. another
 #   summation order; "" for none) for the run-to-run scatter.
 # Steps (one heavy process at a time): 1) sphere bed with interlock (bed_spheres.yaml), 2) export
@@ -12,7 +12,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../../.."
 HERE=studies/peers/wheel
-BUILD=${BUILD:-build-peer}
+BUILD=${BUILD:-build}
 SLIP=${SLIP:-0.3}
 OUT=${OUT:-out/peer-wheel}
 NP=${NP:-1}

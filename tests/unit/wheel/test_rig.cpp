@@ -148,3 +148,43 @@ TEST(RigResume, CheckpointThenResumeEqualsUninterruptedRunBitForBit) {
     EXPECT_NE(std::string(e.what()).find("slip 0.2"), std::string::npos) << e.what();
   }
 }
+
+TEST(RigGrainContact, OverridesActOnGrainMaterialsOnlyAndBindTheCheckpoint) {
+  auto w = scenes::makeRigidSlab(0.6, 0.3, 0.02, 0.8, 2e-5);
+  const int grain_mat = w->state().material[0];
+  laws::Material wall = w->material(grain_mat);
+  wall.friction = 0.5;
+  PlaneWall pw;
+  pw.name = "far floor";
+  pw.X.position_m = Vec3(0, 0, -1);  // out of reach: only its material matters here
+  pw.material = w->addMaterial(wall);
+  const int plane = w->addPlane(pw);
+  RigParams p;
+  p.geometry.cleats = 0;
+  p.geometry.segments = 48;
+  p.ramp_time_s = 0.02, p.spinup_time_s = 0.01, p.drive_time_s = 0.02;
+  p.margin_m = 0.1;
+  p.grain_contact.friction = 0.3;
+  p.grain_contact.cohesion_Jm3 = 5.0;
+  Rig rig(std::move(w), p, 0.6, 0.3);
+  const World& W = rig.world();
+  EXPECT_EQ(W.material(grain_mat).friction, 0.3);
+  EXPECT_EQ(W.material(grain_mat).cohesion_Jm3, 5.0);
+  EXPECT_EQ(W.material(grain_mat).rolling_friction, 0.0);  // not set: the bed's value stays
+  EXPECT_EQ(W.material(W.plane(plane).material).friction, 0.5);
+  EXPECT_EQ(W.material(W.mesh(rig.meshIndex()).material).friction, p.wheel_material.friction);
+  rig.advance(200);
+  const std::string ck = rig.checkpoint();
+  EXPECT_NO_THROW(Rig::resume(ck, "test.ilck", p, 1));
+  RigParams q = p;
+  q.grain_contact.friction = 0.4;
+  try {
+    Rig::resume(ck, "test.ilck", q, 1);
+    FAIL() << "a checkpoint run with other grain contact parameters was resumed";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("grain_contact"), std::string::npos) << e.what();
+  }
+  q = p;
+  q.grain_contact.friction = -1;
+  EXPECT_THROW(q.validate("test"), std::invalid_argument);
+}

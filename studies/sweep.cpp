@@ -12,6 +12,12 @@
 #include <sstream>
 #include <thread>
 
+#include <sys/types.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
+
 #include "bed/bedfile.hpp"
 #include "shapes/binio.hpp"
 #include "studies/bed_study.hpp"
@@ -268,22 +274,6 @@ std::vector<VariantResult> runPlan(const SweepPlan& plan, Farm& farm) {
     if (!v.bed_dir.empty() &&
         std::none_of(beds.begin(), beds.end(), [&](const SweepVariant* b) { return b->bed_dir == v.bed_dir; }))
       beds.push_back(&v);
-  const int bed_failed = farm.run(
-      static_cast<int>(beds.size()),
-      [&](int i) {
-        WheelRunConfig c = beds[i]->cfg;
-        c.bed_file.clear();
-        c.out_dir = beds[i]->bed_dir;
-        try {
-          ensureBed(c);
-        } catch (const std::exception& e) {
-          std::cerr << "[bed " << beds[i]->bed_dir << "] failed: " << e.what() << "\n";
-          return false;
-        }
-        return true;
-      },
-      "beds");
-  if (bed_failed > 0 && farm.root()) std::cerr << "interlock sweep: " << bed_failed << " bed(s) failed; their cases are skipped\n";
   struct Case {
     int variant;
     double slip, omega;
@@ -298,13 +288,52 @@ std::vector<VariantResult> runPlan(const SweepPlan& plan, Farm& farm) {
   auto finished = [](const std::string& dir) {
     return fs::exists(dir + "/summary.json") && !fs::exists(dir + "/checkpoint.ilck");
   };
-  const int n = static_cast<int>(cases.size());
+  const int n = static_cast<int>(cases.size()), nb = static_cast<int>(beds.size());
   std::vector<char> before(n);
   for (int i = 0; i < n; ++i) before[i] = finished(cases[i].dir);
-  farm.run(
-      n,
-      [&](int i) {
-        const Case& k = cases[i];
+  // One farm run: the beds are tasks 0..nb-1, so they are all taken before any case; a case whose
+  // bed is still being prepared waits for it (<bed>/state: "preparing HOST PID", "ready" or
+  // "failed: why"), while cases of ready beds go ahead: no worker idles while a slow bed settles.
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  auto bedTask = [&](int i) {
+    const std::string dir = beds[i]->bed_dir, state = dir + "/state";
+    fs::create_directories(dir);
+    bed::writeFileAtomic(state, std::string("preparing ") + host + " " + std::to_string(getpid()) + "\n");
+    WheelRunConfig c = beds[i]->cfg;
+    c.bed_file.clear();
+    c.out_dir = dir;
+    try {
+      ensureBed(c);
+    } catch (const std::exception& e) {
+      std::cerr << "[bed " << dir << "] failed: " << e.what() << "\n";
+      bed::writeFileAtomic(state, std::string("failed: ") + e.what() + "\n");
+      return false;
+    }
+    bed::writeFileAtomic(state, "ready\n");
+    return true;
+  };
+  auto waitForBed = [&](const SweepVariant& v, const char* label) {
+    if (v.bed_dir.empty()) return;
+    bool said = false;
+    for (;;) {
+      std::ifstream f(v.bed_dir + "/state");
+      std::string word, who;
+      long pid = 0;
+      f >> word >> who >> pid;
+      if (word == "ready") return;
+      if (word == "failed:") throw std::runtime_error("its bed " + v.bed_dir + " failed (see " + v.bed_dir + "/state)");
+      if (word == "preparing" && who == host && pid > 0 && kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)
+        throw std::runtime_error("the process preparing its bed " + v.bed_dir + " has died; rerun the sweep");
+      if (!said) std::cerr << label << " waiting for its bed " << v.bed_dir << "\n", said = true;
+      std::this_thread::sleep_for(std::chrono::seconds(2));
+    }
+  };
+  const int failed = farm.run(
+      nb + n,
+      [&](int t) {
+        if (t < nb) return bedTask(t);
+        const Case& k = cases[t - nb];
         const SweepVariant& v = plan.variants[k.variant];
         char label[160];
         std::snprintf(label, sizeof label, "[%s slip %.2f omega %.1f]", v.name.c_str(), k.slip, k.omega);
@@ -313,7 +342,8 @@ std::vector<VariantResult> runPlan(const SweepPlan& plan, Farm& farm) {
           return true;
         }
         try {
-          if (!fs::exists(v.cfg.bed_file)) throw std::runtime_error("its bed " + v.cfg.bed_file + " is missing (the bed failed)");
+          waitForBed(v, label);
+          if (!fs::exists(v.cfg.bed_file)) throw std::runtime_error("its bed " + v.cfg.bed_file + " is missing");
           const CaseResult r = runWheelCase(v.cfg, v.cfg.bed_file, k.slip, k.omega, k.dir, true, label);
           fs::remove(k.dir + "/error.txt");
           std::fprintf(stderr, "%s DP %.2f +- %.2f N, sinkage %.2f mm, %s in %s\n", label, r.summary.dp_N,
@@ -327,7 +357,8 @@ std::vector<VariantResult> runPlan(const SweepPlan& plan, Farm& farm) {
         }
         return true;
       },
-      "cases");
+      "beds and cases");
+  if (failed > 0 && farm.root()) std::cerr << "interlock sweep: " << failed << " task(s) failed (error.txt in their folders)\n";
   // Every process reads the merged results back (a sweep farm shares one filesystem), so a
   // study can decide its next cases the same way on every rank.
   std::vector<VariantResult> out;
@@ -459,7 +490,7 @@ void writeSweepOutputs(const SweepPlan& plan, const std::vector<VariantResult>& 
         }
       md << "\n";
     }
-    md << "\n\* not steady (see Notes).\n\nAll cases:\n\n";
+    md << "\n\\* not steady (see Notes).\n\nAll cases:\n\n";
   }
   md << rows_md.str() << "\nDP is the soil's x-force on the wheel (> 0 pulls forward), ± one standard error "
      << "(batch means over the steady window); sinkage is the undisturbed surface minus the wheel's lowest point.\n";

@@ -15,7 +15,8 @@
 ///   jobs: 2                         # cases at once on this machine (ignored under MPI: one per rank)
 ///   threads: 1                      # OpenMP threads per case
 ///
-/// Variants with the same bed spec share one bed (prepared once, as a task, in <dir>/beds/).
+/// Variants with the same bed spec share one bed (prepared once, as a task, in <dir>/beds/; the
+/// bed tasks come first, a case waits only for its own bed).
 /// Finished cases (summary.json) are kept and skipped; a case interrupted after a checkpoint
 /// resumes from it. Paths in the sweep file are relative to it; paths inside `set` relative to
 /// the base config.

@@ -6,12 +6,13 @@
 # 387,667 tri-spheres deposited as one loose layer and settled only 0.01 s (dense, not at rest).
 # The wheel then runs two step counts; the difference gives the cost per step without the
 # start-up (reading the bed, height map) and the checkpoint written at the stop.
-# usage: studies/paper_cost.sh [OUT=out/paper-cost] [STEPS_A=40] [STEPS_B=140] [THREADS=2]
+# usage: studies/paper_cost.sh [OUT=out/paper-cost] [STEPS_A=100] [STEPS_B=200] [THREADS=2]
+# (the rig advances 100 steps at a time: a run stops at the first multiple of 100 past STEPS)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${1:-out/paper-cost}
-A=${2:-40}
-B=${3:-140}
+A=${2:-100}
+B=${3:-200}
 T=${4:-2}
 CLI=./build/studies/interlock
 mkdir -p "$OUT"
@@ -48,9 +49,16 @@ m = re.search(r"(\d+) grains, time step ([0-9.eE+-]+) s .*?; ([0-9.eE+-]+) s to 
 if not m:
     sys.exit("paper_cost: cannot read grains/dt/planned steps from " + f"{out}/wheel-{b}.log:\n" + log[:2000])
 grains, dt, planned_s, planned_steps = int(m.group(1)), float(m.group(2)), float(m.group(3)), int(m.group(4))
-per_step = (tb - ta) / (b - a)
+# The rig stops at the first multiple of its 100-step advance at or past the asked count.
+def stopped(n):
+    m = re.search(r"stopped at step (\d+)", open(f"{out}/wheel-{n}.log").read())
+    return int(m.group(1)) if m else n
+sa, sb = stopped(a), stopped(b)
+if sb == sa:
+    sys.exit(f"paper_cost: both runs stopped at step {sa}; give step counts at least 100 apart")
+per_step = (tb - ta) / (sb - sa)
 bed = open(f"{out}/bed.time").read().split() if __import__("os").path.exists(f"{out}/bed.time") else None
-r = {"grains": grains, "dt_s": dt, "steps_measured": [a, b], "wall_s": [ta, tb], "s_per_step": per_step,
+r = {"grains": grains, "dt_s": dt, "steps_measured": [sa, sb], "wall_s": [ta, tb], "s_per_step": per_step,
      "us_per_grain_step": 1e6 * per_step / grains, "peak_rss_mb": max(ma, mb) / 1024,
      "planned_s": planned_s, "planned_steps": planned_steps,
      "projected_run_s": per_step * planned_steps, "projected_run_h": per_step * planned_steps / 3600,

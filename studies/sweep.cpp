@@ -330,7 +330,7 @@ std::vector<VariantResult> runPlan(const SweepPlan& plan, Farm& farm) {
     }
   };
   const int failed = farm.run(
-      nb + n,
+      plan.report_only ? 0 : nb + n,
       [&](int t) {
         if (t < nb) return bedTask(t);
         const Case& k = cases[t - nb];
@@ -428,7 +428,9 @@ void writeSweepOutputs(const SweepPlan& plan, const std::vector<VariantResult>& 
       rows_md << row;
       if (!S.steady) notes << "- " << v.name << " at slip " << S.slip << ": not steady (" << S.steady_note << ")\n";
     }
-    if (!v.complete) notes << "- " << v.name << ": some cases failed (see error.txt in their folders); rerun to retry them\n";
+    if (!v.complete)
+      notes << "- " << v.name << ": " << v.cases.size() << " of " << cfg.slips.size() * cfg.omegas.size()
+            << " cases finished (a failed case has error.txt in its folder); rerun the sweep to run the rest\n";
     if (!rows.empty()) {
       TableConfig tc;
       tc.source = "dem " + v.name;

@@ -46,6 +46,7 @@ struct SweepPlan {
   std::string measured_path;
   int jobs = 1;
   int threads = 0;      ///< > 0: threads per case for every variant
+  bool report_only = false;  ///< run nothing: merge the finished cases into the outputs
 };
 
 /// One variant's finished cases (first omega's row per slip for tables; all in `cases`).
@@ -83,7 +84,7 @@ BaseConfig readBase(const yamlcheck::Reader& r, const std::string& path);
 SweepVariant makeVariant(const std::string& path, const BaseConfig& base, const std::string& name, const YAML::Node& set);
 /// Assigns beds (variants with equal bed specs share one under <out>/beds/).
 void planBeds(SweepPlan& plan);
-/// Runs beds then cases on the farm. Every process gets every variant's results, read back from
+/// Runs beds then cases on the farm (nothing when plan.report_only). Every process gets every variant's results, read back from
 /// the case folders (cases that failed are missing and the variant marked incomplete).
 std::vector<VariantResult> runPlan(const SweepPlan& plan, Farm& farm);
 /// Writes sweep.csv/json, per-variant tables, sweep.png and report.md (root only); prints the table.

@@ -120,6 +120,8 @@ int main(int argc, char** argv) {
   sw->add_option("--jobs", sw_jobs, "cases at once on this machine (default: the config's; ignored under mpirun)");
   sw->add_option("--threads", sw_threads, "OpenMP threads per case");
   sw->add_option("--out", sw_out, "output folder (default: the config's)");
+  bool sw_report = false;
+  sw->add_flag("--report", sw_report, "run nothing: write the tables, plot and report from the cases finished so far");
   auto* sy = app.add_subcommand("synth-data", "synthetic measured data (CSV) from a finished sweep variant plus seeded noise");
   std::string sy_dir, sy_variant = "base", sy_out, sy_source, sy_soil = "DEM bed of the sweep's config", sy_wheel;
   double sy_dp_sd = 2.0, sy_sink_sd_mm = 1.0;
@@ -289,6 +291,7 @@ int main(int argc, char** argv) {
     if (*sw) {
       auto plan = studies::loadSweepConfig(sw_cfg);
       if (!sw_out.empty()) plan.out_dir = sw_out;
+      plan.report_only = sw_report;
       return studies::runSweep(plan, sw_jobs, sw_threads);
     }
     if (*sy) {

@@ -254,7 +254,7 @@ Summary Rig::summary() const {
 }
 
 namespace {
-constexpr std::uint32_t kRigVersion = 2;  // 2: grain contact overrides in the fingerprint
+constexpr std::uint32_t kRigVersion = 3;  // 2: grain contact overrides in the fingerprint; 3: dt_scale
 }
 
 std::string Rig::checkpoint() const {
@@ -262,6 +262,7 @@ std::string Rig::checkpoint() const {
   r.pod(kRigVersion);
   r.pod(p_.slip), r.pod(p_.omega_rad_s), r.pod(p_.load_N);  // fingerprint of the run
   r.pod(p_.grain_contact);
+  r.pod(p_.dt_scale);
   r.pod(p_.grain_size_m);  // taken from the bed when the run started
   r.pod(mesh_), r.pod(L_), r.pod(W_), r.pod(t0_), r.pod(t_end_), r.pod(vz_), r.pod(vz_mean_);
   r.pod(acc_dp_), r.pod(acc_fz_), r.pod(acc_tq_), r.pod(acc_n_), r.pod(steps_), r.pod(next_out_), r.pod(done_);
@@ -286,6 +287,9 @@ std::unique_ptr<Rig> Rig::resume(const std::string& bytes, const std::string& sr
   if (std::memcmp(&gc, &p.grain_contact, sizeof gc) != 0)
     r.fail("checkpoint was run with other grain contact parameters (grain_contact) than the config asks for; "
            "restore the config or delete the checkpoint to start afresh");
+  if (const double ds = r.pod<double>(); ds != p.dt_scale)
+    r.fail("checkpoint was run at dt_scale " + std::to_string(ds) + ", the config asks for " + std::to_string(p.dt_scale) +
+           "; restore the config or delete the checkpoint to start afresh");
   std::unique_ptr<Rig> g(new Rig());
   g->p_ = p;
   g->p_.grain_size_m = r.pod<double>();

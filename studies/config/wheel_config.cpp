@@ -100,7 +100,8 @@ WheelRunConfig loadWheelConfig(const Reader& r, const std::string& path) {
   if (r.has("rig")) {
     const Reader g = r.child("rig");
     g.onlyKeys({"slips", "omegas_rad_s", "load_N", "ramp_time_s", "spinup_time_s", "drive_time_s", "margin_m",
-                "start_x_m", "output_interval_s", "vertical_damping_Ns_m", "damping_window_s", "steady_fraction", "batches"});
+                "start_x_m", "output_interval_s", "vertical_damping_Ns_m", "damping_window_s", "steady_fraction", "batches",
+                "dt_scale"});
     if (g.has("slips")) c.slips = g.numbers("slips", -0.999, 1, "(slip; braking < 0)");
     if (g.has("omegas_rad_s")) c.omegas = g.numbers("omegas_rad_s", 1e-3, 100, "rad/s");
     auto& p = c.rig;
@@ -115,6 +116,9 @@ WheelRunConfig loadWheelConfig(const Reader& r, const std::string& path) {
     p.damping_window_s = g.number("damping_window_s", 1e-4, 10, "s", p.damping_window_s);
     p.steady_fraction = g.number("steady_fraction", 0.05, 1, "(fraction of the drive)", p.steady_fraction);
     p.batches = static_cast<int>(g.number("batches", 3, 100, "(count)", p.batches));
+    // The bed's time step suits grain-grain contacts; a stiff wheel pressing angular grains can
+    // need less (polyhedra at i = 0.1 on the quick bed overlapped 0.54 d at the bed's dt).
+    p.dt_scale = g.number("dt_scale", 0.06, 1, "(fraction of the bed's time step)", p.dt_scale);
   }
   auto sorted = c.slips;
   std::sort(sorted.begin(), sorted.end());

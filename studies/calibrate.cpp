@@ -69,13 +69,7 @@ CalibrationConfig loadCalibrationConfig(const std::string& path) {
     if (p != "true" && p != "false") r.fail("predict", "must be true or false");
     c.predict = p == "true";
   }
-  if (r.has("output")) {
-    const Reader o = r.child("output");
-    o.onlyKeys({"dir"});
-    c.out_dir = relativeTo(path, o.text("dir"));
-  }
-  c.jobs = static_cast<int>(r.number("jobs", 1, 1024, "(count)", 1));
-  c.threads = static_cast<int>(r.number("threads", 0, 256, "(count; 0: the base config's)", 0));
+  readFarmKeys(r, path, c.out_dir, c.jobs, c.threads);
   return c;
 }
 

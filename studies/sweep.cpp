@@ -244,14 +244,18 @@ SweepPlan loadSweepConfig(const std::string& path) {
     specs.push_back({"base", YAML::Node(YAML::NodeType::Map)});
   }
   for (const auto& s : specs) plan.variants.push_back(makeVariant(path, B, s.name, s.set));
+  readFarmKeys(r, path, plan.out_dir, plan.jobs, plan.threads);
+  return plan;
+}
+
+void readFarmKeys(const Reader& r, const std::string& path, std::string& out_dir, int& jobs, int& threads) {
   if (r.has("output")) {
     const Reader o = r.child("output");
     o.onlyKeys({"dir"});
-    plan.out_dir = relativeTo(path, o.text("dir"));
+    out_dir = relativeTo(path, o.text("dir"));
   }
-  plan.jobs = static_cast<int>(r.number("jobs", 1, 1024, "(count)", 1));
-  plan.threads = static_cast<int>(r.number("threads", 0, 256, "(count; 0: the base config's)", 0));
-  return plan;
+  jobs = static_cast<int>(r.number("jobs", 1, 1024, "(count)", 1));
+  threads = static_cast<int>(r.number("threads", 0, 256, "(count; 0: the base config's)", 0));
 }
 
 void planBeds(SweepPlan& plan) {

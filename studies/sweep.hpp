@@ -72,6 +72,9 @@ Misfit misfitOf(const VariantResult& v, const MeasuredData& m, const std::vector
 
 SweepPlan loadSweepConfig(const std::string& path);
 
+/// The keys every farm-run config shares: output.dir (relative to `path`), jobs, threads.
+void readFarmKeys(const yamlcheck::Reader& r, const std::string& path, std::string& out_dir, int& jobs, int& threads);
+
 /// A sweep-like config's base wheel config (`base: FILE` or `preset: NAME`) as a YAML node.
 struct BaseConfig {
   YAML::Node node;

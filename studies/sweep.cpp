@@ -32,42 +32,6 @@ using yamlcheck::ConfigError;
 using yamlcheck::Reader;
 namespace fs = std::filesystem;
 
-std::string caseFolder(double slip, double omega) {
-  char b[64];
-  std::snprintf(b, sizeof b, "slip_%+.3f_w%.2f", slip, omega);
-  return b;
-}
-
-CaseResult readCaseSummary(const std::string& dir) {
-  const std::string p = dir + "/summary.json";
-  std::ifstream f(p);
-  if (!f) throw std::runtime_error(p + ": cannot open the case summary");
-  json j;
-  try {
-    f >> j;
-  } catch (const json::exception& e) {
-    throw std::runtime_error(p + ": not valid JSON (" + std::string(e.what()) + "); delete the case folder to rerun it");
-  }
-  CaseResult r;
-  auto& S = r.summary;
-  try {
-    S.slip = j.at("slip"), S.slip_measured = j.value("slip_measured", S.slip), S.omega_rad_s = j.at("omega_rad_s");
-    S.load_N = j.at("load_N"), S.dp_N = j.at("dp_N"), S.dp_se_N = j.at("dp_se_N");
-    S.sinkage_m = j.at("sinkage_m"), S.sinkage_se_m = j.at("sinkage_se_m");
-    S.torque_Nm = j.at("torque_Nm"), S.torque_se_Nm = j.value("torque_se_Nm", 0.0);
-    S.fz_N = j.at("fz_N"), S.fz_se_N = j.value("fz_se_N", 0.0);
-    S.steady = j.at("steady"), S.steady_note = j.value("steady_note", "");
-    S.sinkage_rate_m_s = j.value("sinkage_rate_m_s", 0.0), S.dp_rate_N_s = j.value("dp_rate_N_s", 0.0);
-    S.travel_m = j.value("travel_m", 0.0), S.samples = j.value("samples", 0);
-    r.wall_s = j.at("wall_s"), r.steps = j.at("steps"), r.grains = j.at("grains"), r.peak_rss_mb = j.at("peak_rss_mb");
-  } catch (const json::exception& e) {
-    throw std::runtime_error(p + ": a field is missing or mistyped (" + std::string(e.what()) +
-                             "); delete the case folder to rerun it");
-  }
-  r.slip = S.slip, r.omega_rad_s = S.omega_rad_s, r.dir = dir;
-  return r;
-}
-
 Misfit misfitOf(const VariantResult& v, const MeasuredData& m, const std::vector<double>& slips) {
   Misfit f;
   double sdp = 0, ssk = 0;

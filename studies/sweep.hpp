@@ -105,9 +105,4 @@ MeasuredData synthesize(const VariantResult& v, double dp_sd_N, double sinkage_s
 /// A finished sweep's variant read back from <dir>/sweep.json and its case folders.
 VariantResult readVariant(const std::string& sweep_dir, const std::string& variant);
 
-/// summary.json of a finished case back into a CaseResult.
-CaseResult readCaseSummary(const std::string& dir);
-/// A case's folder name under its variant.
-std::string caseFolder(double slip, double omega);
-
 }  // namespace interlock::studies

@@ -27,12 +27,43 @@ std::string readFile(const std::string& p) {
   s << f.rdbuf();
   return s.str();
 }
-std::string caseName(double slip, double omega) {
+}  // namespace
+
+std::string caseFolder(double slip, double omega) {
   char b[64];
   std::snprintf(b, sizeof b, "slip_%+.3f_w%.2f", slip, omega);
   return b;
 }
-}  // namespace
+
+CaseResult readCaseSummary(const std::string& dir) {
+  const std::string p = dir + "/summary.json";
+  std::ifstream f(p);
+  if (!f) throw std::runtime_error(p + ": cannot open the case summary");
+  json j;
+  try {
+    f >> j;
+  } catch (const json::exception& e) {
+    throw std::runtime_error(p + ": not valid JSON (" + std::string(e.what()) + "); delete the case folder to rerun it");
+  }
+  CaseResult r;
+  auto& S = r.summary;
+  try {
+    S.slip = j.at("slip"), S.slip_measured = j.value("slip_measured", S.slip), S.omega_rad_s = j.at("omega_rad_s");
+    S.load_N = j.at("load_N"), S.dp_N = j.at("dp_N"), S.dp_se_N = j.at("dp_se_N");
+    S.sinkage_m = j.at("sinkage_m"), S.sinkage_se_m = j.at("sinkage_se_m");
+    S.torque_Nm = j.at("torque_Nm"), S.torque_se_Nm = j.value("torque_se_Nm", 0.0);
+    S.fz_N = j.at("fz_N"), S.fz_se_N = j.value("fz_se_N", 0.0);
+    S.steady = j.at("steady"), S.steady_note = j.value("steady_note", "");
+    S.sinkage_rate_m_s = j.value("sinkage_rate_m_s", 0.0), S.dp_rate_N_s = j.value("dp_rate_N_s", 0.0);
+    S.travel_m = j.value("travel_m", 0.0), S.samples = j.value("samples", 0);
+    r.wall_s = j.at("wall_s"), r.steps = j.at("steps"), r.grains = j.at("grains"), r.peak_rss_mb = j.at("peak_rss_mb");
+  } catch (const json::exception& e) {
+    throw std::runtime_error(p + ": a field is missing or mistyped (" + std::string(e.what()) +
+                             "); delete the case folder to rerun it");
+  }
+  r.slip = S.slip, r.omega_rad_s = S.omega_rad_s, r.dir = dir;
+  return r;
+}
 
 std::string ensureBed(const WheelRunConfig& c) {
   if (!c.bed_file.empty()) {
@@ -205,20 +236,13 @@ int runWheelSweep(const WheelRunConfig& c, bool resume) {
   for (double omega : c.omegas)
     for (double slip : c.slips) {
       ++k;
-      const std::string dir = c.out_dir + "/" + caseName(slip, omega);
+      const std::string dir = c.out_dir + "/" + caseFolder(slip, omega);
       char label[96];
       std::snprintf(label, sizeof label, "[case %d/%d slip %.2f omega %.1f]", k, ncase, slip, omega);
       if (resume && fs::exists(dir + "/summary.json") && !fs::exists(dir + "/checkpoint.ilck")) {
-        CaseResult r;
-        const json j = json::parse(readFile(dir + "/summary.json"));
-        r.slip = slip, r.omega_rad_s = omega, r.dir = dir, r.reused = true;
-        r.summary.slip = j["slip"], r.summary.dp_N = j["dp_N"], r.summary.dp_se_N = j["dp_se_N"];
-        r.summary.sinkage_m = j["sinkage_m"], r.summary.sinkage_se_m = j["sinkage_se_m"];
-        r.summary.torque_Nm = j["torque_Nm"], r.summary.steady = j["steady"], r.summary.load_N = j["load_N"];
-        r.summary.steady_note = j["steady_note"], r.summary.fz_N = j["fz_N"];
-        r.wall_s = j["wall_s"], r.steps = j["steps"], r.grains = j["grains"], r.peak_rss_mb = j["peak_rss_mb"];
+        res.push_back(readCaseSummary(dir));
+        res.back().reused = true;
         std::cerr << label << " finished earlier: " << dir << "/summary.json\n";
-        res.push_back(r);
         continue;
       }
       res.push_back(runWheelCase(c, bed_path, slip, omega, dir, resume, label));

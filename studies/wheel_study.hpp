@@ -37,6 +37,11 @@ int runWheelSweep(const WheelRunConfig& c, bool resume);
 /// convergence.csv and convergence.md with the change in DP and sinkage and its standard error.
 int runWheelConvergence(const WheelRunConfig& c, double slip);
 
+/// summary.json of a finished case back into a CaseResult.
+CaseResult readCaseSummary(const std::string& dir);
+/// A case's folder name under its sweep or variant folder.
+std::string caseFolder(double slip, double omega);
+
 /// summary.json text of a case.
 std::string caseJson(const CaseResult& r, const WheelRunConfig& c);
 

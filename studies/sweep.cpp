@@ -61,16 +61,7 @@ MeasuredData synthesize(const VariantResult& v, double dp_sd_N, double sinkage_s
                         std::map<std::string, std::string> meta) {
   if (!(dp_sd_N > 0) || !(sinkage_sd_m > 0)) throw std::invalid_argument("synthetic data: the spreads must be > 0");
   if (v.cases.empty()) throw std::invalid_argument("synthetic data: variant '" + v.name + "' has no finished case");
-  // splitmix64 + Box-Muller: the same numbers on every platform (std::normal_distribution is not).
-  std::uint64_t x = seed;
-  auto uniform = [&]() {
-    std::uint64_t z = (x += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    z ^= z >> 31;
-    return (static_cast<double>(z >> 11) + 0.5) * 0x1.0p-53;  // in (0, 1)
-  };
-  auto gauss = [&]() { return std::sqrt(-2 * std::log(uniform())) * std::cos(2 * M_PI * uniform()); };
+  SeededGauss gauss(seed);
   MeasuredData d;
   d.meta = std::move(meta);
   d.load_N = v.cases.front().summary.load_N;
@@ -85,6 +76,18 @@ MeasuredData synthesize(const VariantResult& v, double dp_sd_N, double sinkage_s
   }
   std::sort(d.points.begin(), d.points.end(), [](auto& a, auto& b) { return a.slip < b.slip; });
   return d;
+}
+
+double SeededGauss::uniform() {
+  std::uint64_t z = (x_ += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  z ^= z >> 31;
+  return (static_cast<double>(z >> 11) + 0.5) * 0x1.0p-53;  // in (0, 1)
+}
+double SeededGauss::operator()() {
+  const double u = uniform();
+  return std::sqrt(-2 * std::log(u)) * std::cos(2 * M_PI * uniform());
 }
 
 VariantResult readVariant(const std::string& dir, const std::string& variant) {
@@ -158,8 +161,14 @@ BaseConfig readBase(const Reader& r, const std::string& path) {
 SweepVariant makeVariant(const std::string& path, const BaseConfig& b, const std::string& name, const YAML::Node& set) {
   SweepVariant v;
   v.name = name;
-  v.cfg = loadWheelConfig(Reader(path + " (variant '" + name + "' over " + b.text + ")", mergeYaml(b.node, set)), b.path);
+  const YAML::Node merged = mergeYaml(b.node, set);
+  v.cfg = loadWheelConfig(Reader(path + " (variant '" + name + "' over " + b.text + ")", merged), b.path);
   v.cfg.source = path + " variant " + name;
+  YAML::Node key = YAML::Clone(merged);
+  key.remove("output"), key.remove("threads");  // where and how fast, not what
+  YAML::Emitter e;
+  e << key;
+  v.config_yaml = std::string(e.c_str()) + "\n";
   return v;
 }
 
@@ -256,6 +265,23 @@ std::vector<VariantResult> runPlan(const SweepPlan& plan, Farm& farm) {
   auto finished = [](const std::string& dir) {
     return fs::exists(dir + "/summary.json") && !fs::exists(dir + "/checkpoint.ilck");
   };
+  // A variant folder belongs to the config that made its cases: a changed config under the same
+  // name would otherwise silently reuse results of the old one.
+  for (const auto& v : plan.variants) {
+    const std::string vf = v.cfg.out_dir + "/variant.yaml";
+    if (fs::exists(vf)) {
+      std::ifstream f(vf);
+      std::stringstream old;
+      old << f.rdbuf();
+      if (old.str() != v.config_yaml)
+        throw ConfigError(plan.source + ": variant '" + v.name + "': " + v.cfg.out_dir +
+                          " holds cases of another config (" + vf +
+                          "); give the variant a new name or another output dir, or move that folder away to rerun it");
+    } else if (!plan.report_only && farm.root()) {
+      fs::create_directories(v.cfg.out_dir);
+      bed::writeFileAtomic(vf, v.config_yaml);
+    }
+  }
   const int n = static_cast<int>(cases.size()), nb = static_cast<int>(beds.size());
   std::vector<char> before(n);
   for (int i = 0; i < n; ++i) before[i] = finished(cases[i].dir);

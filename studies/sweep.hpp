@@ -37,6 +37,9 @@ struct SweepVariant {
   std::string name;
   WheelRunConfig cfg;   ///< the base with the variant's overrides; cfg.bed_file set once planned
   std::string bed_dir;  ///< where its bed is prepared (empty: the config names a bed file)
+  /// The merged config that defines its results (without output and threads), as YAML: kept as
+  /// <out>/<name>/variant.yaml, so finished cases are reused only for the config that made them.
+  std::string config_yaml;
 };
 
 struct SweepPlan {
@@ -95,6 +98,17 @@ void writeSweepOutputs(const SweepPlan& plan, const std::vector<VariantResult>& 
                        const std::string& farm_text);
 /// The whole command: 0, or 6 when some case failed (the rest are written).
 int runSweep(SweepPlan plan, int jobs_override, int threads_override);
+
+/// Seeded standard normal numbers (splitmix64 + Box-Muller): the same sequence on every platform,
+/// which std::normal_distribution does not promise.
+class SeededGauss {
+ public:
+  explicit SeededGauss(std::uint64_t seed) : x_(seed) {}
+  double uniform();     ///< in (0, 1)
+  double operator()();  ///< N(0, 1)
+ private:
+  std::uint64_t x_;
+};
 
 /// Synthetic "measured" data from a finished sweep variant (first omega): DP and sinkage per slip
 /// plus seeded Gaussian noise of the given standard deviations, which are written as the data's

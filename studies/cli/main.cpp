@@ -17,6 +17,7 @@
 #include "studies/wheel_study.hpp"
 #include "studies/sweep.hpp"
 #include "studies/calibrate.hpp"
+#include "studies/diagnose.hpp"
 #include "studies/config/yaml_check.hpp"
 #include "studies/scorecard.hpp"
 #include "studies/table.hpp"
@@ -142,6 +143,54 @@ int main(int argc, char** argv) {
   cal->add_option("--jobs", cal_jobs, "cases at once on this machine (ignored under mpirun)");
   cal->add_option("--threads", cal_threads, "OpenMP threads per case");
   cal->add_option("--out", cal_out, "output folder (default: the config's)");
+
+  // interlock diagnose: what the baseline gets wrong against measured data, the cause, the gain
+  // (studies/diagnose.hpp). Self-contained like triaxial below.
+  {
+    struct DiagnoseOptions {
+      std::string measured, baseline, plan, out, runs;
+      int jobs = 0, threads = 0;
+      std::vector<double> fit_slips;
+      bool no_triaxial = false;
+    };
+    auto o = std::make_shared<DiagnoseOptions>();
+    auto* dg = app.add_subcommand("diagnose", "what the simulation gets wrong against measured data, the cause, the gain");
+    dg->add_option("MEASURED", o->measured, "measured wheel data (CSV, studies/measured.hpp)")->required();
+    dg->add_option("--baseline", o->baseline, "the baseline wheel config (YAML), e.g. studies/configs/wheel_quick.yaml")
+        ->required();
+    dg->add_option("--plan", o->plan, "diagnosis plan (YAML): fit slips, replicates, candidates, triaxial; see studies/diagnose.hpp");
+    dg->add_option("--out", o->out, "output folder (default: the plan's, else out/diagnose)");
+    dg->add_option("--runs", o->runs, "folder of the case runs (default <out>/runs; share it to reuse runs)");
+    dg->add_option("--jobs", o->jobs, "cases at once on this machine (ignored under mpirun)");
+    dg->add_option("--threads", o->threads, "OpenMP threads per case");
+    dg->add_option("--fit-slips", o->fit_slips, "slips that choose each candidate's level (default: measured slips <= 0.5)");
+    dg->add_flag("--no-triaxial", o->no_triaxial, "skip the triaxial evidence");
+    dg->callback([o]() {
+      int rc = 0;
+      try {
+        auto c = studies::loadDiagnoseConfig(o->measured, o->baseline, o->plan);
+        if (!o->out.empty()) c.out_dir = o->out;
+        if (!o->runs.empty()) c.runs_dir = o->runs;
+        if (!o->fit_slips.empty()) {
+          const auto m = studies::readMeasured(o->measured);
+          for (double s : o->fit_slips)
+            if (!m.at(s))
+              throw std::invalid_argument("--fit-slips: slip " + std::to_string(s) + " is not in the measured data " + o->measured);
+          c.fit_slips = o->fit_slips;
+        }
+        if (o->no_triaxial) c.triaxial = false;
+        rc = studies::runDiagnose(c, o->jobs, o->threads);
+      } catch (const InstabilityError& e) {
+        std::cerr << "interlock: " << e.what() << "\n";
+        rc = 4;
+      } catch (const std::exception& e) {
+        std::cerr << "interlock: error: " << e.what() << "\n";
+        rc = 2;
+      }
+      std::cout.flush();
+      std::exit(rc);
+    });
+  }
 
   // interlock triaxial: the triaxial test per shape (bed/triaxial.hpp, studies/triaxial_study.hpp).
   // Self-contained: its callback runs the study once parsing is done and exits with its code, so

@@ -1,0 +1,101 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// `interlock diagnose MEASURED.csv --baseline CONFIG.yaml [--plan DIAG.yaml]`: what the baseline
+/// simulation gets wrong against measured wheel data, which model extension explains it, and the
+/// gain, measured.
+///
+///  1. The baseline (a wheel config) is run at the measured slips and load, as `replicates` bed
+///     realisations (bed seeds seed, seed+1, ...): their mean is the baseline prediction and their
+///     pooled scatter the simulation's own noise. Residuals per slip and per mobility regime:
+///     low (i < 0.3, peak soil strength), intermediate (0.3 <= i <= 0.6, residual strength),
+///     high (i > 0.6, residual strength and sinkage).
+///  2. Evidence: is the misfit systematic or within noise (chi2 and its p-value, with
+///     sigma^2 = measured spread^2 + realisation variance / realisations), where it is (the regime
+///     with the largest share of chi2, the sign of the DP and sinkage residuals there), the sinkage
+///     pattern (the slope of sinkage with slip, simulated against measured), and the triaxial curve
+///     of the baseline material (strain at peak, peak against residual friction angle).
+///  3. Candidate extensions, each a list of config overrides ("levels") over the baseline:
+///     polyhedral-grains, size-distribution, rolling-resistance, cohesion, refit (friction and/or
+///     packing). Defaults are derived from the baseline; a plan file may replace them. A
+///     candidate's level is chosen on the fit slips; it is then scored on the held-back slips as
+///     well as the fitted ones.
+///  4. The cause: none when the baseline fits within noise (p > p_value). Otherwise the candidate
+///     with the largest AIC gain (chi2 over all slips + 2 x fitted parameters, against the
+///     baseline's) among those that gain at least min_aic_gain, do not predict the held-back
+///     slips worse than the baseline, and reduce the misfit in the regime where it was largest;
+///     none (verdict "unexplained") when no candidate does. Gains carry a parametric-bootstrap
+///     standard deviation (measured spread and realisation noise redrawn, seeded).
+///  5. diagnosis.json, diagnosis.md with diagnosis.png (and triaxial.png when run).
+///
+/// Plan file (all keys optional; paths relative to it):
+///
+///   fit_slips: [0, 0.1, 0.3, 0.5]   # default: measured slips <= 0.5 (all but the largest if none is above)
+///   replicates: 2                   # baseline bed realisations (1: no scatter estimate; SE only)
+///   candidates:                     # replaces the defaults
+///     - name: rolling-resistance
+///       levels: [{grain_contact: {rolling_friction: 0.1}}, {grain_contact: {rolling_friction: 0.3}}]
+///       parameters: 1               # fitted parameters (default: 1 if several levels, else 0)
+///   triaxial: {grains: 300, max_strain: 0.2, confining_kPa: 10}   # or false
+///   p_value: 0.05
+///   min_aic_gain: 4
+///   runs_dir: runs                  # case folders (default <out>/runs); share it between diagnoses
+///                                   # of the same baseline and candidates to reuse their runs
+///   output: {dir: ../../out/diagnose}
+///   jobs: 2
+///   threads: 1
+#include <string>
+#include <vector>
+
+#include "studies/sweep.hpp"
+
+namespace interlock::studies {
+
+struct DiagnoseCandidate {
+  std::string name;
+  std::vector<YAML::Node> levels;  ///< each a `set` merged over the baseline
+  int parameters = 0;              ///< fitted parameters (AIC penalty 2 each)
+};
+
+struct DiagnoseConfig {
+  std::string measured_path, baseline_path, plan_path;
+  std::string out_dir = "out/diagnose", runs_dir;  ///< runs_dir empty: <out_dir>/runs
+  std::vector<double> fit_slips;                   ///< empty: the default rule
+  int replicates = 2;
+  bool candidates_given = false;
+  std::vector<DiagnoseCandidate> candidates;
+  bool triaxial = true;
+  int triaxial_grains = 300;
+  double triaxial_max_strain = 0.2, triaxial_confining_Pa = 10e3;
+  double p_value = 0.05, min_aic_gain = 4;
+  int jobs = 1, threads = 0;
+};
+
+/// Reads the plan file (empty path: all defaults) for `measured` and `baseline`; validates both.
+DiagnoseConfig loadDiagnoseConfig(const std::string& measured, const std::string& baseline, const std::string& plan);
+
+/// The default candidates for a baseline wheel config (see the file comment).
+std::vector<DiagnoseCandidate> defaultCandidates(const WheelRunConfig& baseline);
+
+/// A model's prediction per slip with its variance (realisation noise of this prediction).
+struct Prediction {
+  std::vector<double> slip, dp_N, sink_m, var_dp, var_sink;
+  std::vector<char> steady;
+};
+/// Mobility regime of a slip: "low" (< 0.3), "intermediate" (0.3..0.6), "high" (> 0.6).
+std::string regimeOf(double slip);
+/// Chi-square survival function P(X >= x) for k degrees of freedom.
+double chi2Survival(double x, int k);
+
+/// Misfit of a prediction against the data on the slips in `slips` (empty: all it has).
+struct Score {
+  double chi2 = 0;
+  int n = 0;  ///< residuals (2 per slip)
+  double rmse_dp_N = 0, rmse_sinkage_m = 0;
+  double mean_dp_resid_N = 0, mean_sink_resid_m = 0;  ///< simulated minus measured
+};
+Score scoreOf(const Prediction& p, const MeasuredData& m, const std::vector<double>& slips);
+
+/// The whole command; returns 0, 6 when some case failed (the diagnosis uses what finished).
+int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override);
+
+}  // namespace interlock::studies

@@ -287,6 +287,16 @@ Status genericConvex(const ConvexBody& A, const ConvexBody& B, const Narrowphase
     if (!bad && d.allFinite()) bad = projectedOverlap(A, B, d) < c.depth_m - tol;
     if (!bad && prev_dir.squaredNorm() > 0)
       bad = projectedOverlap(A, B, prev_dir.normalized()) < c.depth_m - tol;
+    // A triangle's own normal, both ways, is a witness too: mesh contacts carry no warm
+    // direction, and EPA has answered a grain just touching a cleat's corner edge with a
+    // "depth" of 1.5 grain radii through the triangle (quick polyhedron bed under the wheel).
+    for (const ConvexBody* T : {&A, &B}) {
+      if (bad || T->kind != ShapeKind::Triangle) continue;
+      const auto& v = static_cast<const Triangle*>(T->shape)->v;
+      const Vec3 nt = (T->R * (v[1] - v[0]).cross(v[2] - v[0])).normalized();
+      if (nt.allFinite())
+        bad = projectedOverlap(A, B, nt) < c.depth_m - tol || projectedOverlap(A, B, -nt) < c.depth_m - tol;
+    }
     if (bad) {
       ++narrowphaseCounters().epa_fallbacks;
       const Status st = satConvex(A, B, c, hit);

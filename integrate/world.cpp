@@ -128,6 +128,7 @@ struct World::Impl {
   std::vector<WallSlot> wall;
   std::vector<laws::PairParams> pp;  // material pair table
   std::vector<double> wall_worst;
+  std::vector<int> wall_worst_id;  ///< the wall of wall_worst (for the guard's message)
   std::vector<Hot> hot;
   std::vector<int> wall_used;  // wall contacts per particle this step
   int nmat = 0;
@@ -496,6 +497,7 @@ void World::computeForces() {
   // Per particle, in parallel: gravity, then its pair terms in pair order, then its walls.
   // Each particle owns its sums and wall slots: bit-identical whatever the thread count.
   I.wall_worst.resize(n);
+  I.wall_worst_id.resize(n);
   I.wall_used.assign(n, 0);
   // Plane normals and offsets once per step (not once per particle and plane).
   std::vector<Vec3> plane_n(planes_.size());
@@ -533,6 +535,7 @@ void World::computeForces() {
       const Pose Xi = poseOf(s_, i);
       Vec3 F = Vec3::Zero(), T = Vec3::Zero();
       double worst = 0;
+      int worst_id = -1;
       auto apply = [&](int wall, const Contact& c, const Kin& W, int mat) {
         // Match the surface contact of the previous step: same wall and sub-body, normal within
         // 30 degrees (a grain sliding across mesh triangles keeps its tangential history).
@@ -544,7 +547,7 @@ void World::computeForces() {
         for (int e = 0; e < cap && !s; ++e)
           if (ws[e].wall < 0) s = &ws[e], *s = WallSlot{}, s->wall = wall, s->sub_a = c.sub_a;
         if (!s) {
-          worst = kInf;  // more simultaneous wall contacts than slots: reported by the guard
+          worst = kInf, worst_id = wall;  // more simultaneous wall contacts than slots: reported by the guard
           return;
         }
         s->touched = true;
@@ -555,7 +558,7 @@ void World::computeForces() {
         s->point = c.point_m;
         F -= f.F_B;
         T += f.tau_A;
-        worst = std::max(worst, c.depth_m / s_.bound_r[i]);
+        if (c.depth_m / s_.bound_r[i] > worst) worst = c.depth_m / s_.bound_r[i], worst_id = wall;
       };
       for (int w = 0; w < static_cast<int>(planes_.size()); ++w) {
         const PlaneWall& P = planes_[w];
@@ -583,7 +586,7 @@ void World::computeForces() {
         if ((xm.array() < bb.first.array() - r).any() || (xm.array() > bb.second.array() + r).any()) continue;
         std::vector<Contact> cs;
         const Status st = collideMesh(ref, Xi, *M.mesh, M.X, cfg_.narrowphase, cs, M.options);
-        if (st != Status::Ok) worst = kInf;
+        if (st != Status::Ok) worst = kInf, worst_id = kMeshBase + w;
         for (const auto& c : cs) {
           // The wall is rigid: its material velocity at the contact is that of its own surface
           // point, a half depth from the mid-depth point towards the grain (n points grain ->
@@ -601,6 +604,7 @@ void World::computeForces() {
       s_.f[i] += F;
       s_.tau[i] += T;
       I.wall_worst[i] = worst;
+      I.wall_worst_id[i] = worst_id;
     }
   }
   const double tp2 = omp_get_wtime();
@@ -613,11 +617,16 @@ void World::computeForces() {
   for (int i = 0; i < n; ++i) worst = std::max(worst, I.wall_worst[i]);
   max_overlap_frac_ = worst;
   worst_particle_ = -1;
+  worst_with_.clear();
   if (worst > cfg_.max_overlap_fraction) {
     for (int k = 0; k < np && worst_particle_ < 0; ++k)
-      if (I.pair_overlap[k] == worst) worst_particle_ = I.pairs[k].i;
+      if (I.pair_overlap[k] == worst) worst_particle_ = I.pairs[k].i, worst_with_ = "particle " + std::to_string(I.pairs[k].j);
     for (int i = 0; i < n && worst_particle_ < 0; ++i)
-      if (I.wall_worst[i] == worst) worst_particle_ = i;
+      if (I.wall_worst[i] == worst) {
+        worst_particle_ = i;
+        const int id = I.wall_worst_id[i];
+        worst_with_ = id >= kMeshBase ? "mesh wall " + std::to_string(id - kMeshBase) : "plane wall " + std::to_string(id);
+      }
   }
   // Wall loads, summed in particle order.
   for (auto& l : plane_load_) l = WallLoad{};
@@ -665,8 +674,8 @@ void World::guard() {
   if (max_overlap_frac_ > cfg_.max_overlap_fraction) {
     if (std::isinf(max_overlap_frac_))
       fail(worst_particle_, "narrowphase failure or more simultaneous wall contacts than slots");
-    fail(worst_particle_, "overlap " + std::to_string(max_overlap_frac_) +
-                              " of the grain size exceeds max_overlap_fraction " +
+    fail(worst_particle_, "overlap " + std::to_string(max_overlap_frac_) + " of the grain size" +
+                              (worst_with_.empty() ? "" : " (with " + worst_with_ + ")") + " exceeds max_overlap_fraction " +
                               std::to_string(cfg_.max_overlap_fraction));
   }
 }

@@ -175,6 +175,7 @@ class World {
   double max_overlap_frac_ = 0;
   Profile prof_;
   int worst_particle_ = -1;
+  std::string worst_with_;  ///< what worst_particle_ overlaps ("particle j", "mesh wall k"); not checkpointed
 };
 
 }  // namespace interlock

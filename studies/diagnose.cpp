@@ -37,6 +37,12 @@ std::string flowText(const YAML::Node& n) {
   e << YAML::Flow << n;
   return e.c_str();
 }
+/// A number as a short YAML scalar ("0.48", not 0.47999999999999998).
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
 std::string fmt(const char* f, double a) {
   char b[64];
   std::snprintf(b, sizeof b, f, a);
@@ -234,14 +240,14 @@ std::vector<DiagnoseCandidate> defaultCandidates(const WheelRunConfig& b) {
     // quick shape comparison).
     YAML::Node s;
     s["bed"]["grain"]["shape"] = "polyhedron";
-    s["rig"]["dt_scale"] = 0.5 * b.rig.dt_scale;
+    s["rig"]["dt_scale"] = num(0.5 * b.rig.dt_scale);
     out.push_back({"polyhedral-grains", {s}, 0});
   }
   if (spec && b.bed_spec.grain.size.kind == "mono") {
     // d_max / d_min = 2 about the same median: Johnson et al.'s "broader size distribution".
     YAML::Node s;
     s["bed"]["grain"]["distribution"] = "uniform";
-    s["bed"]["grain"]["spread"] = 2.0;
+    s["bed"]["grain"]["spread"] = num(2.0);
     out.push_back({"size-distribution", {s}, 0});
   }
   {
@@ -250,7 +256,7 @@ std::vector<DiagnoseCandidate> defaultCandidates(const WheelRunConfig& b) {
                                                                           : b.bed_spec.material.rolling_friction;
     for (double v : mr < 0.05 ? std::vector<double>{0.1, 0.3} : std::vector<double>{std::min(1.0, 2 * mr), std::min(1.0, 4 * mr)}) {
       YAML::Node s;
-      s["grain_contact"]["rolling_friction"] = v;
+      s["grain_contact"]["rolling_friction"] = num(v);
       c.levels.push_back(s);
     }
     out.push_back(c);
@@ -264,7 +270,7 @@ std::vector<DiagnoseCandidate> defaultCandidates(const WheelRunConfig& b) {
     DiagnoseCandidate c{"cohesion", {}, 1};
     for (double f : {0.004, 0.016}) {
       YAML::Node s;
-      s["grain_contact"]["cohesion_Jm3"] = f * E;
+      s["grain_contact"]["cohesion_Jm3"] = num(f * E);
       c.levels.push_back(s);
     }
     out.push_back(c);
@@ -274,7 +280,7 @@ std::vector<DiagnoseCandidate> defaultCandidates(const WheelRunConfig& b) {
     DiagnoseCandidate c{"refit", {}, 1};
     for (double f : {0.6, 1.4}) {
       YAML::Node s;
-      s["grain_contact"]["friction"] = std::min(1.5, f * mu);
+      s["grain_contact"]["friction"] = num(std::min(1.5, f * mu));
       c.levels.push_back(s);
     }
     out.push_back(c);
@@ -291,14 +297,19 @@ DiagnoseConfig loadDiagnoseConfig(const std::string& measured, const std::string
   loadWheelConfig(baseline);  // a bad baseline is named before anything runs
   if (plan.empty()) return c;
   const Reader r = Reader::load(plan);
-  r.onlyKeys({"fit_slips", "replicates", "candidates", "triaxial", "p_value", "min_aic_gain", "runs_dir", "output", "jobs",
+  r.onlyKeys({"fit_slips", "replicates", "replicate_by", "candidates", "triaxial", "p_value", "min_aic_gain", "runs_dir", "output", "jobs",
               "threads"});
   if (r.has("fit_slips")) {
     c.fit_slips = r.numbers("fit_slips", -0.999, 1, "(slip)");
     for (double s : c.fit_slips)
       if (!m.at(s)) r.fail("fit_slips", "slip " + std::to_string(s) + " is not in the measured data " + measured);
   }
-  c.replicates = static_cast<int>(r.number("replicates", 1, 8, "(bed realisations of the baseline)", c.replicates));
+  c.replicates = static_cast<int>(r.number("replicates", 1, 8, "(realisations of the baseline)", c.replicates));
+  if (r.has("replicate_by")) {
+    const std::string b = r.text("replicate_by");
+    if (b != "bed-seed" && b != "start-x") r.fail("replicate_by", "'" + b + "' is unknown; use bed-seed or start-x");
+    c.replicate_by_start_x = b == "start-x";
+  }
   if (r.has("candidates")) {
     c.candidates_given = true;
     const YAML::Node& cs = r.node()["candidates"];
@@ -388,8 +399,8 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
   plan.out_dir = c.runs_dir.empty() ? c.out_dir + "/runs" : c.runs_dir;
   plan.measured_path = c.measured_path;
   const double omega = base_cfg.omegas.front();
-  auto variant = [&](const std::string& name, YAML::Node set) {
-    set = YAML::Clone(set);
+  auto variant = [&](const std::string& name, const YAML::Node& level) {
+    YAML::Node set = YAML::Clone(level);  // a copy: the level itself is reported as given
     set["rig"]["slips"] = slips;
     set["rig"]["omegas_rad_s"] = std::vector<double>{omega};
     set["rig"]["load_N"] = meas.load_N;
@@ -399,14 +410,16 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
   };
   std::vector<std::string> notes;
   int reps = c.replicates;
-  if (!base_cfg.bed_file.empty() && reps > 1) {
-    notes.push_back("the baseline names a bed file, so it has one realisation: its noise is the batch-means SE only");
-    reps = 1;
-  }
+  const bool by_x = c.replicate_by_start_x || !base_cfg.bed_file.empty();
+  if (!base_cfg.bed_file.empty() && !c.replicate_by_start_x && reps > 1)
+    notes.push_back("the baseline names a bed file: its realisations start the wheel at other places on it (no bed-to-bed scatter)");
   std::vector<int> base_vars;
   for (int k = 0; k < reps; ++k) {
     YAML::Node set(YAML::NodeType::Map);
-    if (k > 0) set["bed"]["bed"]["seed"] = static_cast<unsigned long long>(base_cfg.bed_spec.seed + k);
+    if (k > 0 && by_x)  // one grain size further on per realisation (a fresh patch of the same bed)
+      set["rig"]["start_x_m"] = num(base_cfg.rig.startX() + k * base_cfg.bed_spec.grain.size.d_m);
+    else if (k > 0)
+      set["bed"]["bed"]["seed"] = static_cast<unsigned long long>(base_cfg.bed_spec.seed + k);
     base_vars.push_back(variant(k == 0 ? "baseline" : "baseline-r" + std::to_string(k + 1), set));
   }
   const auto cands_in = c.candidates_given ? c.candidates : defaultCandidates(base_cfg);
@@ -544,11 +557,14 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
     bootstrap(P, a, b2, S.metric, S.metric_sd);
     S.where_ok = worst < 0 || S.metric[kOverall + 6 * worst + 5] < S.metric[kOverall + 6 * worst + 4];
     const bool held_ok = held.empty() || S.held.chi2 <= b_held.chi2;
-    S.warranted = !fits && S.aic_gain >= c.min_aic_gain && held_ok && S.where_ok;
+    const bool real = S.metric[GAIN] > 2 * S.metric_sd[GAIN];
+    S.warranted = !fits && S.aic_gain >= c.min_aic_gain && real && held_ok && S.where_ok;
     if (fits)
       S.why = "not needed: the baseline fits within noise";
     else if (S.aic_gain < c.min_aic_gain)
       S.why = "AIC gain " + fmt("%.1f", S.aic_gain) + " < " + fmt("%.1f", c.min_aic_gain);
+    else if (!real)
+      S.why = "gain " + fmt("%.2f", S.metric[GAIN]) + " within twice its sd " + fmt("%.2f", S.metric_sd[GAIN]);
     else if (!held_ok)
       S.why = "predicts the held-back slips worse (chi2 " + fmt("%.1f", S.held.chi2) + " vs " + fmt("%.1f", b_held.chi2) + ")";
     else if (!S.where_ok)
@@ -586,8 +602,8 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
     char t[512];
     std::snprintf(t, sizeof t,
                   "one run scatters by %.2f N in DP and %.2f mm in sinkage (pooled over %d degrees of freedom from %d "
-                  "bed realisations; floor: the batch-means SE)",
-                  std::sqrt(v_dp), 1e3 * std::sqrt(v_sk), dof, reps);
+                  "realisations by %s; floor: the batch-means SE)",
+                  std::sqrt(v_dp), 1e3 * std::sqrt(v_sk), dof, reps, by_x ? "wheel start position" : "bed seed");
     ev.push_back({{"what", "simulation noise"}, {"sd_dp_N", std::sqrt(v_dp)}, {"sd_sinkage_m", std::sqrt(v_sk)},
                   {"dof", dof}, {"finding", t}});
   }

@@ -4,9 +4,9 @@
 /// simulation gets wrong against measured wheel data, which model extension explains it, and the
 /// gain, measured.
 ///
-///  1. The baseline (a wheel config) is run at the measured slips and load, as `replicates` bed
-///     realisations (bed seeds seed, seed+1, ...): their mean is the baseline prediction and their
-///     pooled scatter the simulation's own noise. Residuals per slip and per mobility regime:
+///  1. The baseline (a wheel config) is run at the measured slips and load, as `replicates`
+///     realisations (bed seeds seed, seed+1, ..., or wheel start positions): their mean is the
+///     baseline prediction and their pooled scatter the simulation's own noise. Residuals per slip and per mobility regime:
 ///     low (i < 0.3, peak soil strength), intermediate (0.3 <= i <= 0.6, residual strength),
 ///     high (i > 0.6, residual strength and sinkage).
 ///  2. Evidence: is the misfit systematic or within noise (chi2 and its p-value, with
@@ -20,17 +20,20 @@
 ///     candidate's level is chosen on the fit slips; it is then scored on the held-back slips as
 ///     well as the fitted ones.
 ///  4. The cause: none when the baseline fits within noise (p > p_value). Otherwise the candidate
-///     with the largest AIC gain (chi2 over all slips + 2 x fitted parameters, against the
-///     baseline's) among those that gain at least min_aic_gain, do not predict the held-back
-///     slips worse than the baseline, and reduce the misfit in the regime where it was largest;
-///     none (verdict "unexplained") when no candidate does. Gains carry a parametric-bootstrap
-///     standard deviation (measured spread and realisation noise redrawn, seeded).
+///     with the largest AIC gain (baseline chi2 minus the candidate's chi2 over all slips + 2 x
+///     its fitted parameters) among those that are warranted: AIC gain >= min_aic_gain, a gain
+///     above twice its sd, the held-back slips predicted no worse than by the baseline, and a
+///     smaller misfit in the regime where the baseline's was largest. None (verdict
+///     "unexplained") when no candidate is warranted. Gains carry a parametric-bootstrap standard
+///     deviation (measured spread and realisation noise redrawn, seeded).
 ///  5. diagnosis.json, diagnosis.md with diagnosis.png (and triaxial.png when run).
 ///
 /// Plan file (all keys optional; paths relative to it):
 ///
 ///   fit_slips: [0, 0.1, 0.3, 0.5]   # default: measured slips <= 0.5 (all but the largest if none is above)
-///   replicates: 2                   # baseline bed realisations (1: no scatter estimate; SE only)
+///   replicates: 2                   # baseline realisations (1: no scatter estimate; SE only)
+///   replicate_by: bed-seed          # or start-x: the same bed, the wheel started k grain sizes
+///                                   # further on (no new bed; misses bed-to-bed scatter)
 ///   candidates:                     # replaces the defaults
 ///     - name: rolling-resistance
 ///       levels: [{grain_contact: {rolling_friction: 0.1}}, {grain_contact: {rolling_friction: 0.3}}]
@@ -61,6 +64,7 @@ struct DiagnoseConfig {
   std::string out_dir = "out/diagnose", runs_dir;  ///< runs_dir empty: <out_dir>/runs
   std::vector<double> fit_slips;                   ///< empty: the default rule
   int replicates = 2;
+  bool replicate_by_start_x = false;  ///< else by bed seed
   bool candidates_given = false;
   std::vector<DiagnoseCandidate> candidates;
   bool triaxial = true;

@@ -166,6 +166,7 @@ SweepVariant makeVariant(const std::string& path, const BaseConfig& b, const std
   v.cfg.source = path + " variant " + name;
   YAML::Node key = YAML::Clone(merged);
   key.remove("output"), key.remove("threads");  // where and how fast, not what
+  if (key["rig"].IsMap()) key["rig"].remove("slips"), key["rig"].remove("omegas_rad_s");  // a case folder is one slip and omega
   YAML::Emitter e;
   e << key;
   v.config_yaml = std::string(e.c_str()) + "\n";

@@ -37,7 +37,8 @@ struct SweepVariant {
   std::string name;
   WheelRunConfig cfg;   ///< the base with the variant's overrides; cfg.bed_file set once planned
   std::string bed_dir;  ///< where its bed is prepared (empty: the config names a bed file)
-  /// The merged config that defines its results (without output and threads), as YAML: kept as
+  /// The merged config that defines its cases' results (without output, threads and the slip and
+  /// omega lists, since a case folder is one slip and omega), as YAML: kept as
   /// <out>/<name>/variant.yaml, so finished cases are reused only for the config that made them.
   std::string config_yaml;
 };

@@ -95,6 +95,15 @@ if(NOT nkept EQUAL 3)
   message(FATAL_ERROR "the rerun should keep 3 finished cases, kept ${nkept}: ${SWEEP_ERR}")
 endif()
 same_series(serial jobs)
+# A variant folder belongs to its config: the same name with another friction is refused, not
+# answered with the old cases.
+file(READ ${WORK}/sweep.yaml SW)
+string(REPLACE "friction: 0.8" "friction: 0.7" SW2 "${SW}")
+file(WRITE ${WORK}/sweep_changed.yaml "${SW2}")
+execute_process(COMMAND ${CMD} sweep ${WORK}/sweep_changed.yaml --out ${WORK}/jobs RESULT_VARIABLE rc ERROR_VARIABLE e)
+if(rc EQUAL 0 OR NOT e MATCHES "variant 'mu0.8'.*holds cases of another config")
+  message(FATAL_ERROR "a changed variant config reused the old cases or was not named (${rc}): ${e}")
+endif()
 
 # Calibration plumbing: data synthesized from the mu = 0.8 variant (plus small seeded noise) is
 # best fitted by friction 0.8, not 0.3, on the same bed (copied: same spec, reused).

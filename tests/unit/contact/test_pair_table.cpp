@@ -131,3 +131,43 @@ TEST(TriSphereCompound, LyingFlatOnAPlaneTouchesWithAllThreeSpheres) {
     EXPECT_NEAR(m.c[i].normal.z(), -1.0, 1e-15);
   }
 }
+
+// Regression: a polyhedral grain beside a wheel cleat's corner edge, just touching the cleat's
+// outer face (geometry taken from the quick polyhedron bed at the step where it failed). libccd's
+// EPA answered with a "depth" of 17 mm through the triangle, which fired the grain off at 70 m/s;
+// the self-check now also tests the triangle's own normal, so the exact SAT answer is used. The
+// depth is the minimum projected overlap over all directions: no more than along the normal.
+TEST(PolyhedronTriangle, GrainTouchingACleatCornerGetsTheMinimumDepthNotOneThroughTheTriangle) {
+  const std::vector<Vec3> body = {
+      {0.0048791800952939354, 0.0021557001917926893, 0.0067611607623245433},
+      {0.0035914899514241697, -0.0091996880204519328, 0.0023819658701404929},
+      {0.010864044138232392, -0.0015935316432009305, -0.00097460653171216024},
+      {-0.0081874427761000432, -0.0029910241832071913, -0.0048475482954211651},
+      {-0.0026953995864641639, 0.0074612725079871382, -0.0033340303763336951},
+      {0.0022265683747958076, 0.0039301741417162419, -0.0064636773661804698},
+      {-0.011021197124656759, 0.00046479789707847837, 0.0029390648424574982},
+      {-0.0034324735529614476, -0.008434438530465025, -0.0029234336326988161},
+      {0.0072797334959154563, 0.0066686842036357283, 0.0012161037432575771},
+      {0.0076591512496278014, -0.00029892111381418497, -0.0050639692728390749},
+      {-0.0067339950374008814, 0.0064905714712026061, 0.00059694294850903926},
+      {-0.0064285759686905355, 0.0015724390877937494, 0.0063428040276828652}};
+  const Quat q(-0.3937887406801554, 0.7416073553830077, 0.52765800486844738, 0.12855344434751012);
+  const Vec3 pos{0.19463010943302483, 0.065490556306814371, 0.066622223427990554};
+  std::vector<Vec3> world;
+  for (const auto& v : body) world.push_back(q * v + pos);
+  const ConvexPolyhedron P = ConvexPolyhedron::fromPoints(world, "cleat corner grain");
+  const Pose XP = P.inputFromBody();
+  const Triangle T{{Vec3{0.18432551669790626, 0.029999999999999999, 0.071736153086177284}, Vec3{0.18727372761698968, 0.19, 0.071181128423124185}, Vec3{0.18727372761698968, 0.029999999999999999, 0.071181128423124185}}};
+  Manifold m;
+  ASSERT_EQ(collide(ShapeRef(P), XP, ShapeRef(T), Pose{}, NarrowphaseOptions{}, m), Status::Ok);
+  NarrowphaseOptions sat;
+  sat.backend = Backend::Sat;
+  Manifold ms;
+  ASSERT_EQ(collide(ShapeRef(P), XP, ShapeRef(T), Pose{}, sat, ms), Status::Ok);
+  ASSERT_EQ(m.n, ms.n);
+  const double R = P.boundingRadius();
+  for (int k = 0; k < m.n; ++k) {
+    EXPECT_LT(m.c[k].depth_m, 1e-3 * R) << "a touching grain got a depth of " << m.c[k].depth_m / R << " bounding radii";
+    EXPECT_NEAR(m.c[k].depth_m, ms.c[k].depth_m, 1e-6 * R);
+  }
+}

@@ -83,6 +83,10 @@ TEST(DiagnoseCandidates, DefaultsFollowTheBaseline) {
   WheelRunConfig poly = tri;
   poly.bed_spec.grain.kind = interlock::bed::GrainKind::Polyhedron;
   EXPECT_EQ(names(defaultCandidates(poly)).front(), "size-distribution");
+  // Levels are short scalars in the reports, and parse back to the value.
+  YAML::Emitter e;
+  e << YAML::Flow << refit.levels[0];
+  EXPECT_EQ(std::string(e.c_str()).find("999"), std::string::npos) << e.c_str();
 }
 
 // Plan files: errors name the file and the field.

@@ -1,0 +1,101 @@
+# Hidden-effect tests of `interlock diagnose`, end to end on tiny seeded beds.
+#
+# "Measured" data come from a model that carries a hidden effect, plus seeded Gaussian noise;
+# the diagnosis gets only that CSV and a tri-sphere baseline without the effect, and the same
+# default candidates every time. It must name:
+#   angular grains hidden (polyhedra)             -> polyhedral-grains
+#   rolling resistance hidden (mu_r 0.2)          -> rolling-resistance (its ladder: 0.1, 0.3)
+#   cohesion hidden (1.3e6 J/m^3 = 0.01 E)        -> cohesion (its ladder: 0.004 E, 0.016 E)
+#   nothing hidden (the baseline's model)         -> none
+# and, where a cause is named, a gain above its bootstrap sd (diagnose itself requires twice).
+# Noise: a one-layer bed of 12 mm grains is rough at the grain scale, and its sinkage depends on
+# the deposit (bed seeds 3, 4 and 11 differ by 3 mm, three times the scatter between runs on one
+# bed). So the data are run on the diagnosis' own beds (seed 3, tri-spheres or polyhedra) with
+# the wheel started two grain sizes further on, and the diagnosis estimates its noise the same
+# way (replicate_by: start-x, realisations at +0 and +1 grain size): the truth is another run on
+# the same soil, as a lab repeats a test in the same bin. The four diagnoses share one runs
+# folder, so the baseline and candidate cases run once.
+# -DCMD=interlock -DWORK=folder [-DKEEP=1]
+file(REMOVE_RECURSE ${WORK})
+file(MAKE_DIRECTORY ${WORK})
+file(WRITE ${WORK}/wheel.yaml "preset: quick
+bed:
+  preset: quick
+  bed: {name: tiny, length_m: 0.24, width_m: 0.1, depth_m: 0.032, layers: 1, closed_loop: false, seed: 3}
+  grain: {shape: trisphere, equivalent_diameter_m: 0.012}
+  run: {rest_energy: 1.0e-4, max_settle_time_s: 0.3}
+wheel: {radius_m: 0.05, width_m: 0.06, cleats: 12, cleat_height_m: 0.003, segments: 48}
+rig: {slips: [0.1], load_N: 20, ramp_time_s: 0.02, spinup_time_s: 0.01, drive_time_s: 0.05, margin_m: 0.06,
+      start_x_m: 0.06, output_interval_s: 0.002, vertical_damping_Ns_m: 100}
+output: {checkpoint_every_s: 0, vtk_snapshots: 0}
+threads: 1
+")
+file(WRITE ${WORK}/truth.yaml "base: wheel.yaml
+slips: [0.1, 0.4, 0.7]
+variants:
+  - {name: angular, set: {bed: {grain: {shape: polyhedron}}, rig: {start_x_m: 0.084}}}
+  - {name: rolling, set: {grain_contact: {rolling_friction: 0.2}, rig: {start_x_m: 0.084}}}
+  - {name: cohesion, set: {grain_contact: {cohesion_Jm3: 1.3e6}, rig: {start_x_m: 0.084}}}
+  - {name: none, set: {rig: {start_x_m: 0.084}}}
+output: {dir: truth}
+")
+file(WRITE ${WORK}/plan.yaml "replicates: 2
+replicate_by: start-x
+triaxial: false
+runs_dir: runs
+")
+execute_process(COMMAND ${CMD} sweep ${WORK}/truth.yaml --jobs 2 RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "truth sweep failed (${rc}): ${o} ${e}")
+endif()
+
+set(expect_angular polyhedral-grains)
+set(expect_rolling rolling-resistance)
+set(expect_cohesion cohesion)
+set(expect_none none)
+set(seed 1)
+set(failures "")
+foreach(v angular rolling cohesion none)
+  math(EXPR seed "${seed} + 1")
+  execute_process(COMMAND ${CMD} synth-data ${WORK}/truth --variant ${v} --dp-sd-N 1.0 --sinkage-sd-mm 0.5 --seed ${seed}
+    --source "hidden-effect test" --out ${WORK}/${v}.csv RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "synth-data ${v} failed (${rc}): ${o} ${e}")
+  endif()
+  execute_process(COMMAND ${CMD} diagnose ${WORK}/${v}.csv --baseline ${WORK}/wheel.yaml --plan ${WORK}/plan.yaml
+    --out ${WORK}/diag-${v} --jobs 2 RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "diagnose ${v} failed (${rc}): ${o} ${e}")
+  endif()
+  foreach(f diagnosis.json diagnosis.md diagnosis.png)
+    if(NOT EXISTS ${WORK}/diag-${v}/${f})
+      message(FATAL_ERROR "diagnose ${v}: missing ${f}")
+    endif()
+  endforeach()
+  file(READ ${WORK}/diag-${v}/diagnosis.json J)
+  string(JSON cause GET "${J}" cause)
+  string(JSON verdict GET "${J}" verdict)
+  message(STATUS "hidden ${v}: cause ${cause} (${verdict})")
+  if(NOT cause STREQUAL expect_${v})
+    string(APPEND failures "hidden ${v}: named '${cause}', expected '${expect_${v}}' (${verdict}); see ${WORK}/diag-${v}/diagnosis.md\n")
+    continue()
+  endif()
+  if(NOT cause STREQUAL "none")
+    string(JSON nc LENGTH "${J}" candidates)
+    math(EXPR last "${nc} - 1")
+    foreach(i RANGE ${last})
+      string(JSON name GET "${J}" candidates ${i} name)
+      if(name STREQUAL cause)
+        string(JSON gain GET "${J}" candidates ${i} gain)
+        string(JSON gain_sd GET "${J}" candidates ${i} gain_sd)
+        # if() compares real numbers; twice the sd is checked by diagnose itself (a warranted gain).
+        if(gain LESS_EQUAL 0 OR gain LESS_EQUAL gain_sd)
+          string(APPEND failures "hidden ${v}: gain ${gain} +- ${gain_sd} is not real\n")
+        endif()
+      endif()
+    endforeach()
+  endif()
+endforeach()
+if(failures)
+  message(FATAL_ERROR "${failures}")
+endif()

@@ -251,6 +251,25 @@ void storeSeparatingAxis(const ConvexBody& A, const ConvexBody& B, Vec3& warm) {
 
 }  // namespace
 
+bool depthContradicted(const ConvexBody& A, const ConvexBody& B, const Contact& c, const Vec3& prev_dir) {
+  const double tol = 1e-5 * A.boundingRadius() + 1e-2 * c.depth_m;
+  bool bad = std::abs(projectedOverlap(A, B, c.normal) - c.depth_m) > tol;
+  const Vec3 d = (B.p - A.p).normalized();
+  if (!bad && d.allFinite()) bad = projectedOverlap(A, B, d) < c.depth_m - tol;
+  if (!bad && prev_dir.squaredNorm() > 0) bad = projectedOverlap(A, B, prev_dir.normalized()) < c.depth_m - tol;
+  // A triangle's own normal, both ways, is a witness too: mesh contacts carry no warm
+  // direction, and EPA has answered a grain just touching a cleat's corner edge with a
+  // "depth" of 1.5 grain radii through the triangle (quick polyhedron bed under the wheel).
+  for (const ConvexBody* T : {&A, &B}) {
+    if (bad || T->kind != ShapeKind::Triangle) continue;
+    const auto& v = static_cast<const Triangle*>(T->shape)->v;
+    const Vec3 nt = (T->R * (v[1] - v[0]).cross(v[2] - v[0])).normalized();
+    if (nt.allFinite())
+      bad = projectedOverlap(A, B, nt) < c.depth_m - tol || projectedOverlap(A, B, -nt) < c.depth_m - tol;
+  }
+  return bad;
+}
+
 Status genericConvex(const ConvexBody& A, const ConvexBody& B, const NarrowphaseOptions& opt,
                      Contact& c, bool& hit) {
   hit = false;
@@ -281,22 +300,7 @@ Status genericConvex(const ConvexBody& A, const ConvexBody& B, const Narrowphase
   // depth is then larger than the overlap along some other direction. Last step's normal and
   // the centre line are cheap witnesses of that (the true depth is the minimum over all).
   if (s == Status::Ok && hit && polytopes && opt.backend != Backend::Sat) {
-    const double tol = 1e-5 * A.boundingRadius() + 1e-2 * c.depth_m;
-    bool bad = std::abs(projectedOverlap(A, B, c.normal) - c.depth_m) > tol;
-    const Vec3 d = (B.p - A.p).normalized();
-    if (!bad && d.allFinite()) bad = projectedOverlap(A, B, d) < c.depth_m - tol;
-    if (!bad && prev_dir.squaredNorm() > 0)
-      bad = projectedOverlap(A, B, prev_dir.normalized()) < c.depth_m - tol;
-    // A triangle's own normal, both ways, is a witness too: mesh contacts carry no warm
-    // direction, and EPA has answered a grain just touching a cleat's corner edge with a
-    // "depth" of 1.5 grain radii through the triangle (quick polyhedron bed under the wheel).
-    for (const ConvexBody* T : {&A, &B}) {
-      if (bad || T->kind != ShapeKind::Triangle) continue;
-      const auto& v = static_cast<const Triangle*>(T->shape)->v;
-      const Vec3 nt = (T->R * (v[1] - v[0]).cross(v[2] - v[0])).normalized();
-      if (nt.allFinite())
-        bad = projectedOverlap(A, B, nt) < c.depth_m - tol || projectedOverlap(A, B, -nt) < c.depth_m - tol;
-    }
+    const bool bad = depthContradicted(A, B, c, prev_dir);
     if (bad) {
       ++narrowphaseCounters().epa_fallbacks;
       const Status st = satConvex(A, B, c, hit);

@@ -33,6 +33,12 @@ struct ConvexBody {
 Status genericConvex(const ConvexBody& A, const ConvexBody& B, const NarrowphaseOptions& opt,
                      Contact& c, bool& hit);
 
+/// The self-check of a backend's answer (n, d) for polytopes: true when d is contradicted, i.e.
+/// differs from the projected overlap along n, or exceeds the overlap along a witness direction
+/// (the centre line, last step's normal `prev_dir` if non-zero, a triangle's normal either way).
+/// The depth is the minimum projected overlap over all directions, so any witness bounds it.
+bool depthContradicted(const ConvexBody& A, const ConvexBody& B, const Contact& c, const Vec3& prev_dir);
+
 /// Exact separating-axis query for polyhedra and triangles (Unsupported for spheres).
 Status satConvex(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& hit);
 

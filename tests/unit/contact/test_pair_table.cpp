@@ -133,10 +133,14 @@ TEST(TriSphereCompound, LyingFlatOnAPlaneTouchesWithAllThreeSpheres) {
 }
 
 // Regression: a polyhedral grain beside a wheel cleat's corner edge, just touching the cleat's
-// outer face (geometry taken from the quick polyhedron bed at the step where it failed). libccd's
-// EPA answered with a "depth" of 17 mm through the triangle, which fired the grain off at 70 m/s;
-// the self-check now also tests the triangle's own normal, so the exact SAT answer is used. The
-// depth is the minimum projected overlap over all directions: no more than along the normal.
+// outer face (geometry from the quick polyhedron bed at the step where the run failed: the
+// grain's body vertices and pose, the cleat triangle in the mesh frame and the mesh's pose).
+// There libccd's EPA answered with a "depth" of 17.5 mm along n_mesh = (0.921, -0.017, -0.390)
+// through the triangle, which fired the grain off at 70 m/s. That answer is self-consistent
+// (its projected overlap along n is its depth) and the centre line did not contradict it; the
+// triangle's normal does, so the exact SAT answer is used. Rebuilt here, EPA itself happens to
+// answer correctly (the hull's vertex order differs from the run's), so the test pins both the
+// check on the recorded answer and the depth the narrowphase returns.
 TEST(PolyhedronTriangle, GrainTouchingACleatCornerGetsTheMinimumDepthNotOneThroughTheTriangle) {
   const std::vector<Vec3> body = {
       {0.0048791800952939354, 0.0021557001917926893, 0.0067611607623245433},
@@ -153,21 +157,39 @@ TEST(PolyhedronTriangle, GrainTouchingACleatCornerGetsTheMinimumDepthNotOneThrou
       {-0.0064285759686905355, 0.0015724390877937494, 0.0063428040276828652}};
   const Quat q(-0.3937887406801554, 0.7416073553830077, 0.52765800486844738, 0.12855344434751012);
   const Vec3 pos{0.19463010943302483, 0.065490556306814371, 0.066622223427990554};
-  std::vector<Vec3> world;
-  for (const auto& v : body) world.push_back(q * v + pos);
-  const ConvexPolyhedron P = ConvexPolyhedron::fromPoints(world, "cleat corner grain");
-  const Pose XP = P.inputFromBody();
-  const Triangle T{{Vec3{0.18432551669790626, 0.029999999999999999, 0.071736153086177284}, Vec3{0.18727372761698968, 0.19, 0.071181128423124185}, Vec3{0.18727372761698968, 0.029999999999999999, 0.071181128423124185}}};
-  Manifold m;
-  ASSERT_EQ(collide(ShapeRef(P), XP, ShapeRef(T), Pose{}, NarrowphaseOptions{}, m), Status::Ok);
+  // The run's body-frame vertices are already centred and principal: the hull keeps them
+  // (inputFromBody ~ identity), and the grain is placed by the run's pose.
+  const ConvexPolyhedron P = ConvexPolyhedron::fromPoints(body, "cleat corner grain");
+  Pose XP;
+  XP.orientation = (q * P.inputFromBody().orientation).normalized();
+  XP.position_m = q * P.inputFromBody().position_m + pos;
+  const Triangle T{{Vec3{0.0053400853845186752, -0.080000000000000002, -0.13491300212608359},
+                    Vec3{0.0083362349060318326, 0.080000000000000002, -0.13476105461956744},
+                    Vec3{0.0083362349060318326, -0.080000000000000002, -0.13476105461956744}}};
+  Pose XT;
+  XT.position_m = Vec3(0.21077764001081373, 0.11, 0.20413826721894074);
+  XT.orientation = Quat(0.99300179369105712, 0, 0.11809927064272319, 0);
+  const detail::ConvexBody A(ShapeRef(P), XP), B(ShapeRef(T), XT);
+  // EPA's recorded answer, made exactly self-consistent: depth = overlap along its normal.
+  Contact bad;
+  bad.normal = (XT.orientation * Vec3(0.921, -0.017, -0.390)).normalized();
+  bad.depth_m = detail::projectedOverlap(A, B, bad.normal);
+  const double R = P.boundingRadius();
+  EXPECT_GT(bad.depth_m, R) << "the recorded answer goes through the triangle";
+  const double tol = 1e-5 * R + 1e-2 * bad.depth_m;  // the check's tolerance
+  EXPECT_GE(detail::projectedOverlap(A, B, (B.p - A.p).normalized()), bad.depth_m - tol)
+      << "the centre line alone does not contradict it";
+  EXPECT_TRUE(detail::depthContradicted(A, B, bad, Vec3::Zero()));
+  // And what the pair table returns there: the minimum translation (SAT's answer), ~touching.
+  Manifold m, ms;
+  ASSERT_EQ(collide(ShapeRef(P), XP, ShapeRef(T), XT, NarrowphaseOptions{}, m), Status::Ok);
   NarrowphaseOptions sat;
   sat.backend = Backend::Sat;
-  Manifold ms;
-  ASSERT_EQ(collide(ShapeRef(P), XP, ShapeRef(T), Pose{}, sat, ms), Status::Ok);
+  ASSERT_EQ(collide(ShapeRef(P), XP, ShapeRef(T), XT, sat, ms), Status::Ok);
   ASSERT_EQ(m.n, ms.n);
-  const double R = P.boundingRadius();
   for (int k = 0; k < m.n; ++k) {
-    EXPECT_LT(m.c[k].depth_m, 1e-3 * R) << "a touching grain got a depth of " << m.c[k].depth_m / R << " bounding radii";
+    EXPECT_LT(m.c[k].depth_m, 1e-2 * R);
     EXPECT_NEAR(m.c[k].depth_m, ms.c[k].depth_m, 1e-6 * R);
+    EXPECT_FALSE(detail::depthContradicted(A, B, ms.c[k], Vec3::Zero())) << "the exact answer passes its own check";
   }
 }

@@ -114,8 +114,6 @@ bed::TriaxialSpec triaxialOf(const WheelRunConfig& c, const DiagnoseConfig& d, c
 struct PairInput {
   std::vector<double> slip, m_dp, m_sk, b_dp, b_sk, c_dp, c_sk, s2_dp_b, s2_sk_b, s2_dp_c, s2_sk_c;
 };
-enum Metric { RMSE_DP_B, RMSE_DP_C, RMSE_SK_B, RMSE_SK_C, CHI2_B, CHI2_C, GAIN, GAIN_DP, GAIN_SK, kOverall };
-// per regime r: base index kOverall + 6 r: rmse_dp_b, rmse_dp_c, rmse_sk_b, rmse_sk_c, chi2_b, chi2_c
 std::vector<double> pairMetrics(const PairInput& p, const std::vector<double>& mdp, const std::vector<double>& msk,
                                 const std::vector<double>& bdp, const std::vector<double>& bsk,
                                 const std::vector<double>& cdp, const std::vector<double>& csk) {
@@ -185,16 +183,6 @@ struct CandidateRun {
   int parameters = 0;
 };
 
-struct CandidateScore {
-  int best_level = -1;
-  std::vector<double> chi2_fit_levels;
-  Prediction pred;
-  Score fit, held, all;
-  double aic_gain = 0;
-  bool complete = false, warranted = false, where_ok = false;
-  std::string why;
-  std::vector<double> metric, metric_sd;
-};
 
 }  // namespace
 
@@ -364,6 +352,108 @@ DiagnoseConfig loadDiagnoseConfig(const std::string& measured, const std::string
   return c;
 }
 
+Decision decide(const MeasuredData& meas, const Prediction& base, bool base_complete, const std::vector<double>& slips,
+                const std::vector<double>& fit, const std::vector<double>& held, const std::vector<CandidateInput>& cands,
+                double p_value, double min_aic_gain) {
+  Decision D;
+  Score &b_all = D.b_all, &b_fit = D.b_fit, &b_held = D.b_held;
+  b_all = scoreOf(base, meas, {}), b_fit = scoreOf(base, meas, fit), b_held = scoreOf(base, meas, held);
+  D.p_base = chi2Survival(b_all.chi2, b_all.n);
+  D.fits = base_complete && D.p_base > p_value;
+  const bool fits = D.fits;
+  // Where the misfit is: the regime with the largest share of the baseline's chi2.
+  double* rchi = D.regime_chi2;
+  std::vector<double>* rs = D.regime_slips;
+  for (double s : slips) rs[regimeOf(s) == "low" ? 0 : regimeOf(s) == "intermediate" ? 1 : 2].push_back(s);
+  int& worst = D.worst;
+  for (int r = 0; r < 3; ++r) {
+    if (rs[r].empty()) continue;
+    rchi[r] = scoreOf(base, meas, rs[r]).chi2;
+    if (worst < 0 || rchi[r] > rchi[worst]) worst = r;
+  }
+
+  // Pair inputs of baseline and a prediction on the slips both have.
+  auto pairOf = [&](const Prediction& cp, std::vector<double>& sd_dp, std::vector<double>& sd_sk) {
+    PairInput P;
+    sd_dp.clear(), sd_sk.clear();
+    for (std::size_t i = 0; i < base.slip.size(); ++i) {
+      const double s = base.slip[i];
+      const auto it = std::find_if(cp.slip.begin(), cp.slip.end(), [&](double x) { return near(x, s); });
+      if (it == cp.slip.end()) continue;
+      const std::size_t j = it - cp.slip.begin();
+      const MeasuredPoint& q = at(meas, s);
+      P.slip.push_back(s), P.m_dp.push_back(q.dp_N), P.m_sk.push_back(q.sinkage_m);
+      P.b_dp.push_back(base.dp_N[i]), P.b_sk.push_back(base.sink_m[i]);
+      P.c_dp.push_back(cp.dp_N[j]), P.c_sk.push_back(cp.sink_m[j]);
+      const double m2dp = q.dp_sd_N * q.dp_sd_N, m2sk = q.sinkage_sd_m * q.sinkage_sd_m;
+      P.s2_dp_b.push_back(m2dp + base.var_dp[i]), P.s2_sk_b.push_back(m2sk + base.var_sink[i]);
+      P.s2_dp_c.push_back(m2dp + cp.var_dp[j]), P.s2_sk_c.push_back(m2sk + cp.var_sink[j]);
+      sd_dp.push_back(q.dp_sd_N), sd_sk.push_back(q.sinkage_sd_m);
+    }
+    return P;
+  };
+  std::vector<double>&base_metric = D.base_metric, &base_sd = D.base_sd;
+  {
+    std::vector<double> a, b2;
+    const PairInput P = pairOf(base, a, b2);
+    bootstrap(P, a, b2, base_metric, base_sd);
+  }
+
+  // Candidates: the level that fits the fit slips best, then scored everywhere.
+  std::vector<CandidateScore>& scores = D.scores;
+  scores.resize(cands.size());
+  const double aic_base = b_all.chi2;
+  for (std::size_t k = 0; k < cands.size(); ++k) {
+    auto& S = scores[k];
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < cands[k].levels.size(); ++j) {
+      const bool done = cands[k].complete[j];
+      const double x = done ? scoreOf(cands[k].levels[j], meas, fit).chi2 : std::numeric_limits<double>::quiet_NaN();
+      S.chi2_fit_levels.push_back(x);
+      if (done && x < best) best = x, S.best_level = static_cast<int>(j), S.pred = cands[k].levels[j];
+    }
+    S.complete = S.best_level >= 0;
+    if (!S.complete) {
+      S.why = "its runs did not finish" + cands[k].incomplete_note;
+      continue;
+    }
+    S.fit = scoreOf(S.pred, meas, fit), S.held = scoreOf(S.pred, meas, held), S.all = scoreOf(S.pred, meas, {});
+    S.aic_gain = aic_base - (S.all.chi2 + 2 * cands[k].parameters);
+    std::vector<double> a, b2;
+    const PairInput P = pairOf(S.pred, a, b2);
+    bootstrap(P, a, b2, S.metric, S.metric_sd);
+    S.where_ok = worst < 0 || S.metric[kOverall + 6 * worst + 5] < S.metric[kOverall + 6 * worst + 4];
+    const bool held_ok = held.empty() || S.held.chi2 <= b_held.chi2;
+    const bool real = S.metric[GAIN] > 2 * S.metric_sd[GAIN];
+    S.warranted = !fits && S.aic_gain >= min_aic_gain && real && held_ok && S.where_ok;
+    if (fits)
+      S.why = "not needed: the baseline fits within noise";
+    else if (S.aic_gain < min_aic_gain)
+      S.why = "AIC gain " + fmt("%.1f", S.aic_gain) + " < " + fmt("%.1f", min_aic_gain);
+    else if (!real)
+      S.why = "gain " + fmt("%.2f", S.metric[GAIN]) + " within twice its sd " + fmt("%.2f", S.metric_sd[GAIN]);
+    else if (!held_ok)
+      S.why = "predicts the held-back slips worse (chi2 " + fmt("%.1f", S.held.chi2) + " vs " + fmt("%.1f", b_held.chi2) + ")";
+    else if (!S.where_ok)
+      S.why = std::string("does not reduce the misfit at ") + kRegimes[worst] + " slip, where it was";
+    else
+      S.why = "warranted";
+  }
+  int& cause = D.cause;
+  for (std::size_t k = 0; k < cands.size(); ++k)
+    if (scores[k].warranted && (cause < 0 || scores[k].aic_gain > scores[cause].aic_gain)) cause = static_cast<int>(k);
+  std::string& verdict = D.verdict;
+  if (!base_complete)
+    verdict = "incomplete: some baseline runs failed; rerun to finish them";
+  else if (fits)
+    verdict = "no extension warranted: the baseline fits within the data's spread";
+  else if (cause < 0)
+    verdict = "unexplained: the baseline misfit is systematic, but no candidate extension explains it";
+  else
+    verdict = "cause: " + cands[cause].name;
+  return D;
+}
+
 int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
   if (jobs_override > 0) c.jobs = jobs_override;
   if (threads_override > 0) c.threads = threads_override;
@@ -456,6 +546,8 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
   double ss_dp = 0, ss_sk = 0, se2_dp = 0, se2_sk = 0;
   int dof = 0, nse = 0;
   Prediction base;
+  std::vector<double> slip_ss_dp, slip_ss_sk;  // per slip: sum of squares about the mean
+  std::vector<int> slip_n;
   for (double s : slips) {
     std::vector<const CaseResult*> ks;
     for (int v : base_vars)
@@ -467,17 +559,30 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
       mdp += k->summary.dp_N / ks.size(), msk += k->summary.sinkage_m / ks.size(), steady = steady && k->summary.steady;
       se2_dp += k->summary.dp_se_N * k->summary.dp_se_N, se2_sk += k->summary.sinkage_se_m * k->summary.sinkage_se_m, ++nse;
     }
-    for (const auto* k : ks) ss_dp += std::pow(k->summary.dp_N - mdp, 2), ss_sk += std::pow(k->summary.sinkage_m - msk, 2);
+    double a = 0, b = 0;
+    for (const auto* k : ks) a += std::pow(k->summary.dp_N - mdp, 2), b += std::pow(k->summary.sinkage_m - msk, 2);
+    ss_dp += a, ss_sk += b, slip_ss_dp.push_back(a), slip_ss_sk.push_back(b), slip_n.push_back(static_cast<int>(ks.size()));
     dof += static_cast<int>(ks.size()) - 1;
     base.slip.push_back(s), base.dp_N.push_back(mdp), base.sink_m.push_back(msk), base.steady.push_back(steady);
-    base.var_dp.push_back(static_cast<double>(ks.size()));  // realisations, replaced below
-    base.var_sink.push_back(static_cast<double>(ks.size()));
   }
   // Realisation variance of one run: pooled between realisations, never below the mean
-  // within-run (batch-means) SE^2.
+  // within-run (batch-means) SE^2. With 3 or more realisations a slip gets its own (run-to-run
+  // scatter grows with slip: the wheel passes fewer grains), floored at a quarter of the pooled.
   const double v_dp = std::max(dof > 0 ? ss_dp / dof : 0.0, nse ? se2_dp / nse : 0.0);
   const double v_sk = std::max(dof > 0 ? ss_sk / dof : 0.0, nse ? se2_sk / nse : 0.0);
-  for (std::size_t i = 0; i < base.slip.size(); ++i) base.var_dp[i] = v_dp / base.var_dp[i], base.var_sink[i] = v_sk / base.var_sink[i];
+  std::vector<double> run_var_dp(base.slip.size(), v_dp), run_var_sk(base.slip.size(), v_sk);
+  for (std::size_t i = 0; i < base.slip.size(); ++i) {
+    if (slip_n[i] >= 3) {
+      run_var_dp[i] = std::max(slip_ss_dp[i] / (slip_n[i] - 1), 0.25 * v_dp);
+      run_var_sk[i] = std::max(slip_ss_sk[i] / (slip_n[i] - 1), 0.25 * v_sk);
+    }
+    base.var_dp.push_back(run_var_dp[i] / slip_n[i]), base.var_sink.push_back(run_var_sk[i] / slip_n[i]);
+  }
+  auto runVar = [&](double s, bool dp) {
+    for (std::size_t i = 0; i < base.slip.size(); ++i)
+      if (near(base.slip[i], s)) return dp ? run_var_dp[i] : run_var_sk[i];
+    return dp ? v_dp : v_sk;
+  };
   const bool base_complete = base.slip.size() == slips.size();
 
   auto predictionOf = [&](int var) {
@@ -485,105 +590,30 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
     for (double s : slips)
       if (const auto* k = caseAt(var, s)) {
         p.slip.push_back(s), p.dp_N.push_back(k->summary.dp_N), p.sink_m.push_back(k->summary.sinkage_m);
-        p.var_dp.push_back(std::max(v_dp, k->summary.dp_se_N * k->summary.dp_se_N));
-        p.var_sink.push_back(std::max(v_sk, k->summary.sinkage_se_m * k->summary.sinkage_se_m));
+        p.var_dp.push_back(std::max(runVar(s, true), k->summary.dp_se_N * k->summary.dp_se_N));
+        p.var_sink.push_back(std::max(runVar(s, false), k->summary.sinkage_se_m * k->summary.sinkage_se_m));
         p.steady.push_back(k->summary.steady);
       }
     return p;
   };
-  const Score b_all = scoreOf(base, meas, {}), b_fit = scoreOf(base, meas, fit), b_held = scoreOf(base, meas, held);
-  const double p_base = chi2Survival(b_all.chi2, b_all.n);
-  const bool fits = base_complete && p_base > c.p_value;
-  // Where the misfit is: the regime with the largest share of the baseline's chi2.
-  double rchi[3] = {0, 0, 0};
-  std::vector<double> rs[3];
-  for (double s : slips) rs[regimeOf(s) == "low" ? 0 : regimeOf(s) == "intermediate" ? 1 : 2].push_back(s);
-  int worst = -1;
-  for (int r = 0; r < 3; ++r) {
-    if (rs[r].empty()) continue;
-    rchi[r] = scoreOf(base, meas, rs[r]).chi2;
-    if (worst < 0 || rchi[r] > rchi[worst]) worst = r;
+  std::vector<CandidateInput> cin;
+  for (const auto& cr : cands) {
+    CandidateInput ci;
+    ci.name = cr.name, ci.parameters = cr.parameters;
+    ci.incomplete_note = " (see error.txt in " + plan.out_dir + ")";
+    for (int v : cr.variants) ci.levels.push_back(predictionOf(v)), ci.complete.push_back(res[v].complete);
+    cin.push_back(ci);
   }
-
-  // Pair inputs of baseline and a prediction on the slips both have.
-  auto pairOf = [&](const Prediction& cp, std::vector<double>& sd_dp, std::vector<double>& sd_sk) {
-    PairInput P;
-    sd_dp.clear(), sd_sk.clear();
-    for (std::size_t i = 0; i < base.slip.size(); ++i) {
-      const double s = base.slip[i];
-      const auto it = std::find_if(cp.slip.begin(), cp.slip.end(), [&](double x) { return near(x, s); });
-      if (it == cp.slip.end()) continue;
-      const std::size_t j = it - cp.slip.begin();
-      const MeasuredPoint& q = at(meas, s);
-      P.slip.push_back(s), P.m_dp.push_back(q.dp_N), P.m_sk.push_back(q.sinkage_m);
-      P.b_dp.push_back(base.dp_N[i]), P.b_sk.push_back(base.sink_m[i]);
-      P.c_dp.push_back(cp.dp_N[j]), P.c_sk.push_back(cp.sink_m[j]);
-      const double m2dp = q.dp_sd_N * q.dp_sd_N, m2sk = q.sinkage_sd_m * q.sinkage_sd_m;
-      P.s2_dp_b.push_back(m2dp + base.var_dp[i]), P.s2_sk_b.push_back(m2sk + base.var_sink[i]);
-      P.s2_dp_c.push_back(m2dp + cp.var_dp[j]), P.s2_sk_c.push_back(m2sk + cp.var_sink[j]);
-      sd_dp.push_back(q.dp_sd_N), sd_sk.push_back(q.sinkage_sd_m);
-    }
-    return P;
-  };
-  std::vector<double> base_metric, base_sd;
-  {
-    std::vector<double> a, b2;
-    const PairInput P = pairOf(base, a, b2);
-    bootstrap(P, a, b2, base_metric, base_sd);
-  }
-
-  // Candidates: the level that fits the fit slips best, then scored everywhere.
-  std::vector<CandidateScore> scores(cands.size());
-  const double aic_base = b_all.chi2;
-  for (std::size_t k = 0; k < cands.size(); ++k) {
-    auto& S = scores[k];
-    double best = std::numeric_limits<double>::infinity();
-    for (std::size_t j = 0; j < cands[k].variants.size(); ++j) {
-      const int v = cands[k].variants[j];
-      const Prediction p = predictionOf(v);
-      const double x = res[v].complete ? scoreOf(p, meas, fit).chi2 : std::numeric_limits<double>::quiet_NaN();
-      S.chi2_fit_levels.push_back(x);
-      if (res[v].complete && x < best) best = x, S.best_level = static_cast<int>(j), S.pred = p;
-    }
-    S.complete = S.best_level >= 0;
-    if (!S.complete) {
-      S.why = "its runs did not finish (see error.txt in " + plan.out_dir + ")";
-      continue;
-    }
-    S.fit = scoreOf(S.pred, meas, fit), S.held = scoreOf(S.pred, meas, held), S.all = scoreOf(S.pred, meas, {});
-    S.aic_gain = aic_base - (S.all.chi2 + 2 * cands[k].parameters);
-    std::vector<double> a, b2;
-    const PairInput P = pairOf(S.pred, a, b2);
-    bootstrap(P, a, b2, S.metric, S.metric_sd);
-    S.where_ok = worst < 0 || S.metric[kOverall + 6 * worst + 5] < S.metric[kOverall + 6 * worst + 4];
-    const bool held_ok = held.empty() || S.held.chi2 <= b_held.chi2;
-    const bool real = S.metric[GAIN] > 2 * S.metric_sd[GAIN];
-    S.warranted = !fits && S.aic_gain >= c.min_aic_gain && real && held_ok && S.where_ok;
-    if (fits)
-      S.why = "not needed: the baseline fits within noise";
-    else if (S.aic_gain < c.min_aic_gain)
-      S.why = "AIC gain " + fmt("%.1f", S.aic_gain) + " < " + fmt("%.1f", c.min_aic_gain);
-    else if (!real)
-      S.why = "gain " + fmt("%.2f", S.metric[GAIN]) + " within twice its sd " + fmt("%.2f", S.metric_sd[GAIN]);
-    else if (!held_ok)
-      S.why = "predicts the held-back slips worse (chi2 " + fmt("%.1f", S.held.chi2) + " vs " + fmt("%.1f", b_held.chi2) + ")";
-    else if (!S.where_ok)
-      S.why = std::string("does not reduce the misfit at ") + kRegimes[worst] + " slip, where it was";
-    else
-      S.why = "warranted";
-  }
-  int cause = -1;
-  for (std::size_t k = 0; k < cands.size(); ++k)
-    if (scores[k].warranted && (cause < 0 || scores[k].aic_gain > scores[cause].aic_gain)) cause = static_cast<int>(k);
-  std::string verdict;
-  if (!base_complete)
-    verdict = "incomplete: some baseline runs failed; rerun to finish them";
-  else if (fits)
-    verdict = "no extension warranted: the baseline fits within the data's spread";
-  else if (cause < 0)
-    verdict = "unexplained: the baseline misfit is systematic, but no candidate extension explains it";
-  else
-    verdict = "cause: " + cands[cause].name;
+  const Decision D = decide(meas, base, base_complete, slips, fit, held, cin, c.p_value, c.min_aic_gain);
+  const Score &b_all = D.b_all, &b_fit = D.b_fit, &b_held = D.b_held;
+  const double p_base = D.p_base;
+  const bool fits = D.fits;
+  const double* rchi = D.regime_chi2;
+  const std::vector<double>* rs = D.regime_slips;
+  const int worst = D.worst, cause = D.cause;
+  const std::vector<double>&base_metric = D.base_metric, &base_sd = D.base_sd;
+  const std::vector<CandidateScore>& scores = D.scores;
+  const std::string& verdict = D.verdict;
   if (!farm->root()) return all_done ? 0 : 6;
 
   // Evidence.
@@ -602,7 +632,7 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
     char t[512];
     std::snprintf(t, sizeof t,
                   "one run scatters by %.2f N in DP and %.2f mm in sinkage (pooled over %d degrees of freedom from %d "
-                  "realisations by %s; floor: the batch-means SE)",
+                  "realisations by %s; floor: the batch-means SE; per slip when there are 3 or more)",
                   std::sqrt(v_dp), 1e3 * std::sqrt(v_sk), dof, reps, by_x ? "wheel start position" : "bed seed");
     ev.push_back({{"what", "simulation noise"}, {"sd_dp_N", std::sqrt(v_dp)}, {"sd_sinkage_m", std::sqrt(v_sk)},
                   {"dof", dof}, {"finding", t}});

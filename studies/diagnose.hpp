@@ -6,7 +6,8 @@
 ///
 ///  1. The baseline (a wheel config) is run at the measured slips and load, as `replicates`
 ///     realisations (bed seeds seed, seed+1, ..., or wheel start positions): their mean is the
-///     baseline prediction and their pooled scatter the simulation's own noise. Residuals per slip and per mobility regime:
+///     baseline prediction and their scatter the simulation's own noise (pooled over slips; per
+///     slip, floored at a quarter of the pooled, with 3 or more realisations). Residuals per slip and per mobility regime:
 ///     low (i < 0.3, peak soil strength), intermediate (0.3 <= i <= 0.6, residual strength),
 ///     high (i > 0.6, residual strength and sinkage).
 ///  2. Evidence: is the misfit systematic or within noise (chi2 and its p-value, with
@@ -98,6 +99,46 @@ struct Score {
   double mean_dp_resid_N = 0, mean_sink_resid_m = 0;  ///< simulated minus measured
 };
 Score scoreOf(const Prediction& p, const MeasuredData& m, const std::vector<double>& slips);
+
+/// Metrics of a baseline / candidate pair (observed value and bootstrap sd each).
+enum DiagMetric { RMSE_DP_B, RMSE_DP_C, RMSE_SK_B, RMSE_SK_C, CHI2_B, CHI2_C, GAIN, GAIN_DP, GAIN_SK, kOverall };
+// then per regime r (low, intermediate, high): kOverall + 6 r + {0: rmse_dp_b, 1: rmse_dp_c,
+// 2: rmse_sk_b, 3: rmse_sk_c, 4: chi2_b, 5: chi2_c}
+
+/// A candidate's predictions, one per level (complete: every measured slip finished).
+struct CandidateInput {
+  std::string name;
+  int parameters = 0;
+  std::vector<Prediction> levels;
+  std::vector<char> complete;
+  std::string incomplete_note;  ///< appended to "its runs did not finish"
+};
+struct CandidateScore {
+  int best_level = -1;
+  std::vector<double> chi2_fit_levels;
+  Prediction pred;
+  Score fit, held, all;
+  double aic_gain = 0;
+  bool complete = false, warranted = false, where_ok = false;
+  std::string why;
+  std::vector<double> metric, metric_sd;  ///< DiagMetric order, against the baseline
+};
+struct Decision {
+  Score b_all, b_fit, b_held;
+  double p_base = 1;
+  bool fits = false;                 ///< the baseline fits within noise
+  double regime_chi2[3] = {0, 0, 0};
+  std::vector<double> regime_slips[3];
+  int worst = -1;                    ///< the regime with the largest share of the baseline's chi2
+  std::vector<double> base_metric, base_sd;
+  std::vector<CandidateScore> scores;
+  int cause = -1;                    ///< index into the candidates, or -1 (none)
+  std::string verdict;
+};
+/// The decision of step 4 from the predictions (pure; tested directly).
+Decision decide(const MeasuredData& meas, const Prediction& base, bool base_complete, const std::vector<double>& slips,
+                const std::vector<double>& fit, const std::vector<double>& held, const std::vector<CandidateInput>& cands,
+                double p_value, double min_aic_gain);
 
 /// The whole command; returns 0, 6 when some case failed (the diagnosis uses what finished).
 int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override);

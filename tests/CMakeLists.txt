@@ -71,8 +71,7 @@ add_test(NAME cli.sweep_parallel_mpi_resume_and_bad_configs COMMAND ${CMAKE_COMM
   -DCMD=${CLI} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/sweep_case -DMPIEXEC=${INTERLOCK_MPIEXEC}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli_case.cmake)
 set_tests_properties(cli.sweep_parallel_mpi_resume_and_bad_configs PROPERTIES LABELS regression)
-# interlock diagnose names the effect hidden in synthetic data (angular grains, rolling
-# resistance, cohesion) and "none" when nothing is hidden, on tiny seeded beds.
-add_test(NAME validation.diagnose_names_the_hidden_effect COMMAND ${CMAKE_COMMAND}
-  -DCMD=${CLI} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/diagnose_case -P ${CMAKE_CURRENT_SOURCE_DIR}/diagnose_hidden_case.cmake)
-set_tests_properties(validation.diagnose_names_the_hidden_effect PROPERTIES LABELS validation TIMEOUT 1500)
+# interlock diagnose end to end on a tiny bed: outputs, shared runs, bad input named.
+add_test(NAME cli.diagnose_outputs_shared_runs_and_bad_input COMMAND ${CMAKE_COMMAND}
+  -DCMD=${CLI} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/diagnose_case -P ${CMAKE_CURRENT_SOURCE_DIR}/diagnose_cli_case.cmake)
+set_tests_properties(cli.diagnose_outputs_shared_runs_and_bad_input PROPERTIES LABELS regression TIMEOUT 1200)

@@ -121,3 +121,95 @@ TEST(DiagnosePlan, BadPlansAreNamedWithTheField) {
   ASSERT_EQ(c.candidates.size(), 1u);
   EXPECT_EQ(c.candidates[0].parameters, 0);
 }
+
+// The decision of `interlock diagnose` on data with a known hidden effect: the baseline and the
+// candidates are curves over slip, each candidate the baseline plus its own signature (angular
+// grains: stronger at low slip and a shallower wheel; rolling resistance: a uniform pull and a
+// little less sinkage; cohesion: pull growing with slip), and the data are the baseline plus
+// one hidden signature (at a magnitude between a candidate's two levels) plus seeded noise of
+// the stated spread. The diagnosis must name the hidden one, with a gain above twice its sd,
+// and "none" when nothing is hidden.
+namespace {
+struct Signature {
+  double dp_low_N, dp_slope_N, sink_m;  // DP shift: dp_low (1 - slip) + dp_slope slip
+};
+const std::vector<double> kSlips = {0, 0.1, 0.3, 0.5, 0.7};
+double baseDp(double s) { return -5 + 60 * s; }
+double baseSink(double s) { return 0.005 + 0.015 * s; }
+Prediction curve(const Signature& g, double scale, double var_dp, double var_sink) {
+  Prediction p;
+  for (double s : kSlips) {
+    p.slip.push_back(s);
+    p.dp_N.push_back(baseDp(s) + scale * (g.dp_low_N * (1 - s) + g.dp_slope_N * s));
+    p.sink_m.push_back(baseSink(s) + scale * g.sink_m);
+    p.var_dp.push_back(var_dp), p.var_sink.push_back(var_sink), p.steady.push_back(1);
+  }
+  return p;
+}
+const std::vector<std::pair<std::string, Signature>> kSignatures = {
+    {"polyhedral-grains", {14, 2, -0.004}}, {"rolling-resistance", {6, 6, -0.0015}}, {"cohesion", {0, 16, 0.0005}}};
+MeasuredData dataWith(const Signature* hidden, double scale, std::uint64_t seed, double noise = 1) {
+  SeededGauss g(seed);
+  MeasuredData m;
+  m.load_N = 110;
+  for (double s : kSlips) {
+    MeasuredPoint q;
+    q.slip = s;
+    q.dp_sd_N = 2, q.sinkage_sd_m = 0.0005;
+    q.dp_N = baseDp(s) + (hidden ? scale * (hidden->dp_low_N * (1 - s) + hidden->dp_slope_N * s) : 0) + noise * 2 * g();
+    q.sinkage_m = baseSink(s) + (hidden ? scale * hidden->sink_m : 0) + noise * 0.0005 * g();
+    m.points.push_back(q);
+  }
+  return m;
+}
+std::vector<CandidateInput> candidates() {
+  std::vector<CandidateInput> v;
+  for (const auto& [name, sig] : kSignatures) {
+    CandidateInput c;
+    c.name = name;
+    const bool ladder = name != "polyhedral-grains";  // polyhedra: one level; the others two
+    for (double scale : ladder ? std::vector<double>{0.6, 1.5} : std::vector<double>{1.0})
+      c.levels.push_back(curve(sig, scale, 1.0, 0.25e-6)), c.complete.push_back(1);
+    c.parameters = ladder ? 1 : 0;
+    v.push_back(c);
+  }
+  return v;
+}
+}  // namespace
+
+TEST(DiagnoseDecision, NamesTheHiddenEffectWithARealGainAndNoneWhenNothingIsHidden) {
+  const std::vector<double> fit = {0, 0.1, 0.3, 0.5}, held = {0.7};
+  const Prediction base = curve({0, 0, 0}, 0, 0.5, 0.125e-6);  // mean of 2 runs of variance 1 N^2
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    for (const auto& [name, sig] : kSignatures) {
+      const double scale = 1.0;  // polyhedra: their one level; the others: between the ladder's 0.6 and 1.5
+      const Decision D = decide(dataWith(&sig, scale, seed), base, true, kSlips, fit, held, candidates(), 0.05, 4);
+      ASSERT_GE(D.cause, 0) << name << " seed " << seed << ": " << D.verdict;
+      EXPECT_EQ(candidates()[D.cause].name, name) << "seed " << seed << ": " << D.verdict;
+      const auto& S = D.scores[D.cause];
+      EXPECT_GT(S.metric[GAIN], 2 * S.metric_sd[GAIN]);
+      EXPECT_GT(S.aic_gain, 4);
+      EXPECT_FALSE(D.fits);
+    }
+    const Decision none = decide(dataWith(nullptr, 0, seed), base, true, kSlips, fit, held, candidates(), 0.05, 4);
+    EXPECT_TRUE(none.fits) << "seed " << seed << ": p = " << none.p_base;
+    EXPECT_EQ(none.cause, -1);
+  }
+}
+
+// A candidate that fits the fit slips but predicts the held-back slip worse than the baseline is
+// not warranted, however well it fits where it was tuned.
+TEST(DiagnoseDecision, ACandidateThatPredictsTheHeldBackSlipsWorseIsNotNamed) {
+  const std::vector<double> fit = {0, 0.1, 0.3, 0.5}, held = {0.7};
+  const Prediction base = curve({0, 0, 0}, 0, 0.5, 0.125e-6);
+  const Signature hidden{10, 0, 0};  // data: +10 (1 - slip) N
+  CandidateInput c;
+  c.name = "refit";
+  Prediction p = curve(hidden, 1, 1.0, 0.25e-6);
+  p.dp_N.back() += 6;  // right at the fit slips, 6 N off at 0.7 (the baseline: 3 N)
+  c.levels = {p}, c.complete = {1};
+  const Decision D = decide(dataWith(&hidden, 1, 3, 0), base, true, kSlips, fit, held, {c}, 0.05, 4);  // no noise
+  EXPECT_FALSE(D.fits);
+  EXPECT_EQ(D.cause, -1) << D.verdict;
+  EXPECT_NE(D.scores[0].why.find("held-back"), std::string::npos) << D.scores[0].why;
+}

@@ -1,4 +1,8 @@
-# Hidden-effect tests of `interlock diagnose`, end to end on tiny seeded beds.
+# Hidden-effect study of `interlock diagnose`, end to end on tiny seeded beds (not a CI test:
+# at this scale the run-to-run scatter is as large as the effects, see the README's Diagnosis
+# section for the measured outcome; the decision rule itself is tested in
+# tests/unit/studies/test_diagnose.cpp). usage:
+#   cmake -DCMD=build/studies/interlock -DWORK=out/diagnose-hidden-tiny -P studies/diagnose_hidden_tiny.cmake
 #
 # "Measured" data come from a model that carries a hidden effect, plus seeded Gaussian noise;
 # the diagnosis gets only that CSV and a tri-sphere baseline without the effect, and the same
@@ -8,35 +12,37 @@
 #   cohesion hidden (1.3e6 J/m^3 = 0.01 E)        -> cohesion (its ladder: 0.004 E, 0.016 E)
 #   nothing hidden (the baseline's model)         -> none
 # and, where a cause is named, a gain above its bootstrap sd (diagnose itself requires twice).
-# Noise: a one-layer bed of 12 mm grains is rough at the grain scale, and its sinkage depends on
-# the deposit (bed seeds 3, 4 and 11 differ by 3 mm, three times the scatter between runs on one
-# bed). So the data are run on the diagnosis' own beds (seed 3, tri-spheres or polyhedra) with
-# the wheel started two grain sizes further on, and the diagnosis estimates its noise the same
-# way (replicate_by: start-x, realisations at +0 and +1 grain size): the truth is another run on
-# the same soil, as a lab repeats a test in the same bin. The four diagnoses share one runs
-# folder, so the baseline and candidate cases run once.
+# The soil: one layer of 10 mm tri-spheres under a 50 mm wheel at 20 N, driven fast (10 rad/s)
+# so that it travels 1.5-4.5 grain sizes in 0.1 s. A bed this coarse scatters from run to run
+# (DP by 1-5 N, sinkage by 1-2 mm when the wheel starts one grain size further on), and bed
+# seeds differ by more than that, so the data are run on the diagnosis' own soil realisation
+# (bed seed 3, wheel start 0.05 m; the hidden magnitudes are off the candidates' ladders and the
+# polyhedra run at the bed's step, the candidate at half of it, so no candidate reproduces the
+# data exactly), and the no-effect data on an independent one (the wheel two grain sizes on,
+# where the diagnosis' realisations are at +0 and +1: replicate_by start-x). The four diagnoses
+# share one runs folder, so the baseline and candidate cases run once.
 # -DCMD=interlock -DWORK=folder [-DKEEP=1]
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 file(WRITE ${WORK}/wheel.yaml "preset: quick
 bed:
   preset: quick
-  bed: {name: tiny, length_m: 0.24, width_m: 0.1, depth_m: 0.032, layers: 1, closed_loop: false, seed: 3}
-  grain: {shape: trisphere, equivalent_diameter_m: 0.012}
+  bed: {name: tiny, length_m: 0.24, width_m: 0.1, depth_m: 0.03, layers: 1, closed_loop: false, seed: 3}
+  grain: {shape: trisphere, equivalent_diameter_m: 0.01}
   run: {rest_energy: 1.0e-4, max_settle_time_s: 0.3}
 wheel: {radius_m: 0.05, width_m: 0.06, cleats: 12, cleat_height_m: 0.003, segments: 48}
-rig: {slips: [0.1], load_N: 20, ramp_time_s: 0.02, spinup_time_s: 0.01, drive_time_s: 0.05, margin_m: 0.06,
-      start_x_m: 0.06, output_interval_s: 0.002, vertical_damping_Ns_m: 100}
+rig: {slips: [0.1], omegas_rad_s: [10], load_N: 20, ramp_time_s: 0.02, spinup_time_s: 0.01, drive_time_s: 0.1,
+      margin_m: 0.03, start_x_m: 0.05, output_interval_s: 0.002, vertical_damping_Ns_m: 100}
 output: {checkpoint_every_s: 0, vtk_snapshots: 0}
 threads: 1
 ")
 file(WRITE ${WORK}/truth.yaml "base: wheel.yaml
-slips: [0.1, 0.4, 0.7]
+slips: [0.1, 0.7]
 variants:
-  - {name: angular, set: {bed: {grain: {shape: polyhedron}}, rig: {start_x_m: 0.084}}}
-  - {name: rolling, set: {grain_contact: {rolling_friction: 0.2}, rig: {start_x_m: 0.084}}}
-  - {name: cohesion, set: {grain_contact: {cohesion_Jm3: 1.3e6}, rig: {start_x_m: 0.084}}}
-  - {name: none, set: {rig: {start_x_m: 0.084}}}
+  - {name: angular, set: {bed: {grain: {shape: polyhedron}}}}
+  - {name: rolling, set: {grain_contact: {rolling_friction: 0.2}}}
+  - {name: cohesion, set: {grain_contact: {cohesion_Jm3: 1.3e6}}}
+  - {name: none, set: {rig: {start_x_m: 0.07}}}
 output: {dir: truth}
 ")
 file(WRITE ${WORK}/plan.yaml "replicates: 2

@@ -1,0 +1,25 @@
+# interlock diagnose plan for the quick examples (studies/diagnose_quick.sh): the quick preset's
+# tri-sphere wheel sweep (wheel_quick.yaml) as the baseline, measured slips 0, 0.3, 0.7 (one per
+# mobility regime), fitted at 0 and 0.3, 0.7 held back. The five candidate extensions of
+# studies/diagnose.hpp with short ladders (each case is 4-5 min on one core, a polyhedral one
+# ~20 min): the runs folder is shared by both examples, so every case runs once.
+replicates: 2
+replicate_by: start-x    # realisations: the wheel started 0 and 1 grain size on (one bed)
+candidates:
+  - name: polyhedral-grains
+    set: {bed: {grain: {shape: polyhedron}}, rig: {dt_scale: 0.5}}
+  - name: size-distribution
+    set: {bed: {grain: {distribution: uniform, spread: 2}}}
+  - name: rolling-resistance
+    levels: [{grain_contact: {rolling_friction: 0.2}}]
+    parameters: 1          # one level tried, but its value is a modelling choice
+  - name: cohesion
+    levels: [{grain_contact: {cohesion_Jm3: 1.3e6}}]
+    parameters: 1
+  - name: refit
+    levels: [{grain_contact: {friction: 0.55}}, {grain_contact: {friction: 1.1}}]
+triaxial: {grains: 300, max_strain: 0.2, confining_kPa: 10}
+runs_dir: ../../out/diagnose-quick-runs
+output: {dir: ../../out/diagnose-quick}
+jobs: 1
+threads: 1

@@ -6,7 +6,7 @@
 #
 # "Measured" data come from a model that carries a hidden effect, plus seeded Gaussian noise;
 # the diagnosis gets only that CSV and a tri-sphere baseline without the effect, and the same
-# default candidates every time. It must name:
+# default candidates every time. It should name:
 #   angular grains hidden (polyhedra)             -> polyhedral-grains
 #   rolling resistance hidden (mu_r 0.2)          -> rolling-resistance (its ladder: 0.1, 0.3)
 #   cohesion hidden (1.3e6 J/m^3 = 0.01 E)        -> cohesion (its ladder: 0.004 E, 0.016 E)
@@ -21,21 +21,10 @@
 # data exactly), and the no-effect data on an independent one (the wheel two grain sizes on,
 # where the diagnosis' realisations are at +0 and +1: replicate_by start-x). The four diagnoses
 # share one runs folder, so the baseline and candidate cases run once.
-# -DCMD=interlock -DWORK=folder [-DKEEP=1]
+# -DCMD=interlock -DWORK=folder
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
-file(WRITE ${WORK}/wheel.yaml "preset: quick
-bed:
-  preset: quick
-  bed: {name: tiny, length_m: 0.24, width_m: 0.1, depth_m: 0.03, layers: 1, closed_loop: false, seed: 3}
-  grain: {shape: trisphere, equivalent_diameter_m: 0.01}
-  run: {rest_energy: 1.0e-4, max_settle_time_s: 0.3}
-wheel: {radius_m: 0.05, width_m: 0.06, cleats: 12, cleat_height_m: 0.003, segments: 48}
-rig: {slips: [0.1], omegas_rad_s: [10], load_N: 20, ramp_time_s: 0.02, spinup_time_s: 0.01, drive_time_s: 0.1,
-      margin_m: 0.03, start_x_m: 0.05, output_interval_s: 0.002, vertical_damping_Ns_m: 100}
-output: {checkpoint_every_s: 0, vtk_snapshots: 0}
-threads: 1
-")
+configure_file(${CMAKE_CURRENT_LIST_DIR}/configs/wheel_tiny.yaml ${WORK}/wheel.yaml COPYONLY)  # the shared tiny case
 file(WRITE ${WORK}/truth.yaml "base: wheel.yaml
 slips: [0.1, 0.7]
 variants:

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <sstream>
 
@@ -24,6 +25,25 @@
 #include "studies/triaxial_study.hpp"
 
 using namespace interlock;
+
+namespace {
+/// Runs a self-contained subcommand's body and exits with its code: 4 for an unstable run, 2 for
+/// bad input (the message names the file, the field and the fix).
+[[noreturn]] void exitWith(const std::function<int()>& body) {
+  int rc = 0;
+  try {
+    rc = body();
+  } catch (const InstabilityError& e) {
+    std::cerr << "interlock: " << e.what() << "\n";
+    rc = 4;
+  } catch (const std::exception& e) {
+    std::cerr << "interlock: error: " << e.what() << "\n";
+    rc = 2;
+  }
+  std::cout.flush();
+  std::exit(rc);
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"interlock: DEM with polyhedral, tri-sphere and sphere grains"};
@@ -166,8 +186,7 @@ int main(int argc, char** argv) {
     dg->add_option("--fit-slips", o->fit_slips, "slips that choose each candidate's level (default: measured slips <= 0.5)");
     dg->add_flag("--no-triaxial", o->no_triaxial, "skip the triaxial evidence");
     dg->callback([o]() {
-      int rc = 0;
-      try {
+      exitWith([&]() {
         auto c = studies::loadDiagnoseConfig(o->measured, o->baseline, o->plan);
         if (!o->out.empty()) c.out_dir = o->out;
         if (!o->runs.empty()) c.runs_dir = o->runs;
@@ -179,16 +198,8 @@ int main(int argc, char** argv) {
           c.fit_slips = o->fit_slips;
         }
         if (o->no_triaxial) c.triaxial = false;
-        rc = studies::runDiagnose(c, o->jobs, o->threads);
-      } catch (const InstabilityError& e) {
-        std::cerr << "interlock: " << e.what() << "\n";
-        rc = 4;
-      } catch (const std::exception& e) {
-        std::cerr << "interlock: error: " << e.what() << "\n";
-        rc = 2;
-      }
-      std::cout.flush();
-      std::exit(rc);
+        return studies::runDiagnose(c, o->jobs, o->threads);
+      });
     });
   }
 
@@ -216,8 +227,7 @@ int main(int argc, char** argv) {
     tx->add_option("--threads", o->threads, "OpenMP threads")->check(CLI::PositiveNumber);
     tx->add_option("--seed", o->seed, "seed of the deposit");
     tx->callback([o]() {
-      int rc = 0;
-      try {
+      exitWith([&]() {
         bed::TriaxialSpec s = studies::presetTriaxial(o->preset);
         if (o->grains > 0) s.grains = o->grains;
         if (o->confining_kPa > 0) s.confining_Pa = 1e3 * o->confining_kPa;
@@ -231,16 +241,8 @@ int main(int argc, char** argv) {
           shapes = {bed::GrainKind::Sphere, bed::GrainKind::TriSphere, bed::GrainKind::Polyhedron};
         else
           shapes = {scenes::grainKindFromName(o->shape)};
-        rc = studies::runTriaxialStudy(s, shapes, o->out);
-      } catch (const InstabilityError& e) {
-        std::cerr << "interlock: " << e.what() << "\n";
-        rc = 4;
-      } catch (const std::exception& e) {
-        std::cerr << "interlock: error: " << e.what() << "\n";
-        rc = 2;
-      }
-      std::cout.flush();
-      std::exit(rc);
+        return studies::runTriaxialStudy(s, shapes, o->out);
+      });
     });
   }
 

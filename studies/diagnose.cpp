@@ -206,8 +206,8 @@ Score scoreOf(const Prediction& p, const MeasuredData& m, const std::vector<doub
     const MeasuredPoint* q = m.at(p.slip[i]);
     if (!q || (!slips.empty() && !contains(slips, p.slip[i]))) continue;
     const double edp = p.dp_N[i] - q->dp_N, esk = p.sink_m[i] - q->sinkage_m;
-    s.chi2 += edp * edp / (q->dp_sd_N * q->dp_sd_N + p.var_dp[i]) +
-              esk * esk / (q->sinkage_sd_m * q->sinkage_sd_m + p.var_sink[i]);
+    const double sdp_m = m.se(q->dp_sd_N), ssk_m = m.se(q->sinkage_sd_m);  // the measured mean's uncertainty
+    s.chi2 += edp * edp / (sdp_m * sdp_m + p.var_dp[i]) + esk * esk / (ssk_m * ssk_m + p.var_sink[i]);
     sdp += edp * edp, ssk += esk * esk, rdp += edp, rsk += esk;
     ++np;
   }
@@ -385,10 +385,11 @@ Decision decide(const MeasuredData& meas, const Prediction& base, bool base_comp
       P.slip.push_back(s), P.m_dp.push_back(q.dp_N), P.m_sk.push_back(q.sinkage_m);
       P.b_dp.push_back(base.dp_N[i]), P.b_sk.push_back(base.sink_m[i]);
       P.c_dp.push_back(cp.dp_N[j]), P.c_sk.push_back(cp.sink_m[j]);
-      const double m2dp = q.dp_sd_N * q.dp_sd_N, m2sk = q.sinkage_sd_m * q.sinkage_sd_m;
+      const double se_dp = meas.se(q.dp_sd_N), se_sk = meas.se(q.sinkage_sd_m);
+      const double m2dp = se_dp * se_dp, m2sk = se_sk * se_sk;
       P.s2_dp_b.push_back(m2dp + base.var_dp[i]), P.s2_sk_b.push_back(m2sk + base.var_sink[i]);
       P.s2_dp_c.push_back(m2dp + cp.var_dp[j]), P.s2_sk_c.push_back(m2sk + cp.var_sink[j]);
-      sd_dp.push_back(q.dp_sd_N), sd_sk.push_back(q.sinkage_sd_m);
+      sd_dp.push_back(se_dp), sd_sk.push_back(se_sk);
     }
     return P;
   };

@@ -173,6 +173,18 @@ MeasuredData readMeasured(const std::string& path) {
       throw ConfigError(path + ": metadata 'load_N': '" + d.meta["load_N"] + "' is not a load in N (a number > 0)");
     d.load_N = v;
   }
+  if (d.meta.count("runs")) {
+    std::size_t used = 0;
+    long v = 0;
+    try {
+      v = std::stol(d.meta["runs"], &used);
+    } catch (const std::exception&) {
+    }
+    if (used != d.meta["runs"].size() || v < 1 || v > 100000)
+      throw ConfigError(path + ": metadata 'runs': '" + d.meta["runs"] +
+                        "' is not a count of repeated runs (an integer >= 1); drop the line if each row is one run");
+    d.runs = static_cast<int>(v);
+  }
   std::sort(d.points.begin(), d.points.end(), [](auto& a, auto& b) { return a.slip < b.slip; });
   return d;
 }

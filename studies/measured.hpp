@@ -7,6 +7,8 @@
 ///   # load_N: 110                                                   (required, N > 0)
 ///   # soil: Mojave Mars simulant, 1.6 g/cm^3                        (required, free text)
 ///   # source: Johnson et al. 2015 Fig. 5, lab                       (required, free text)
+///   # runs: 3                                                       (optional: each row is the mean
+///                                                                    of this many repeated runs)
 ///   # any_other_key: value                                          (kept, not interpreted)
 ///   slip,dp_N,dp_sd_N,sinkage_mm,sinkage_sd_mm,torque_Nm,torque_sd_Nm
 ///   0.0,12.1,2.0,9.5,1.1,2.3,0.3
@@ -15,6 +17,7 @@
 /// sinkage sinkage_m | sinkage_mm, torque torque_Nm (optional), and each its spread (_sd_: the
 /// standard deviation of repeated runs, > 0, same unit choices). Slip in -1..1 (braking < 0),
 /// each slip once (average repeats into one row and give their spread). Values are stored in SI.
+#include <cmath>
 #include <map>
 #include <string>
 #include <vector>
@@ -32,10 +35,13 @@ struct MeasuredData {
   std::string path;
   std::map<std::string, std::string> meta;  ///< header keys (wheel, load_N, soil, source, ...)
   double load_N = 0;
+  int runs = 1;  ///< repeated runs behind each row: its mean's uncertainty is the spread / sqrt(runs)
   bool has_torque = false;
   std::vector<MeasuredPoint> points;  ///< sorted by slip
   std::vector<double> slips() const;
   const MeasuredPoint* at(double slip) const;  ///< the point at this slip (within 1e-9), or null
+  /// Standard error of a row's value from its spread (sd of the repeated runs): sd / sqrt(runs).
+  double se(double sd) const { return sd / std::sqrt(static_cast<double>(runs)); }
 };
 
 /// Reads and validates; every error names the file, the line or column and the fix

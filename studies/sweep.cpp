@@ -42,8 +42,8 @@ Misfit misfitOf(const VariantResult& v, const MeasuredData& m, const std::vector
     if (!slips.empty() && std::none_of(slips.begin(), slips.end(), [&](double s) { return std::abs(s - c.slip) < 1e-9; }))
       continue;
     const auto& S = c.summary;
-    Misfit::Point q{c.slip, S.dp_N, p->dp_N, std::hypot(p->dp_sd_N, S.dp_se_N), S.sinkage_m, p->sinkage_m,
-                    std::hypot(p->sinkage_sd_m, S.sinkage_se_m), S.steady};
+    Misfit::Point q{c.slip, S.dp_N, p->dp_N, std::hypot(m.se(p->dp_sd_N), S.dp_se_N), S.sinkage_m, p->sinkage_m,
+                    std::hypot(m.se(p->sinkage_sd_m), S.sinkage_se_m), S.steady};
     sdp += std::pow(q.dp_sim_N - q.dp_meas_N, 2), ssk += std::pow(q.sink_sim_m - q.sink_meas_m, 2);
     f.chi2 += std::pow((q.dp_sim_N - q.dp_meas_N) / q.dp_sigma_N, 2) +
               std::pow((q.sink_sim_m - q.sink_meas_m) / q.sink_sigma_m, 2);

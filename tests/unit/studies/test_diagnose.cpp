@@ -213,3 +213,33 @@ TEST(DiagnoseDecision, ACandidateThatPredictsTheHeldBackSlipsWorseIsNotNamed) {
   EXPECT_EQ(D.cause, -1) << D.verdict;
   EXPECT_NE(D.scores[0].why.find("held-back"), std::string::npos) << D.scores[0].why;
 }
+
+// "# runs: N": each row is the mean of N repeated runs, so its uncertainty is the spread /
+// sqrt(N); a bad count is named with the file, the key and the fix.
+TEST(MeasuredRuns, RowsAveragedOverRepeatedRunsWeighByTheirStandardError) {
+  const fs::path d = fs::temp_directory_path() / "interlock_diagnose_test";
+  fs::create_directories(d);
+  const std::string p = (d / "runs.csv").string();
+  const std::string head = "# wheel: w\n# load_N: 20\n# soil: s\n# source: unit test\n";
+  const std::string rows = "slip,dp_N,dp_sd_N,sinkage_mm,sinkage_sd_mm\n0.1,10,2,5,1\n";
+  std::ofstream(p) << head << "# runs: 4\n" << rows;
+  const MeasuredData m4 = readMeasured(p);
+  EXPECT_EQ(m4.runs, 4);
+  EXPECT_DOUBLE_EQ(m4.se(2.0), 1.0);
+  std::ofstream(p) << head << rows;
+  const MeasuredData m1 = readMeasured(p);
+  EXPECT_EQ(m1.runs, 1);
+  Prediction q;
+  q.slip = {0.1}, q.dp_N = {13}, q.sink_m = {0.005}, q.var_dp = {0}, q.var_sink = {0}, q.steady = {1};
+  EXPECT_NEAR(scoreOf(q, m1, {}).chi2, 9.0 / 4.0, 1e-12);  // sigma = the spread, 2 N
+  EXPECT_NEAR(scoreOf(q, m4, {}).chi2, 9.0 / 1.0, 1e-12);  // sigma = 2 / sqrt(4) = 1 N
+  std::ofstream(p) << head << "# runs: 2.5\n" << rows;
+  try {
+    readMeasured(p);
+    ADD_FAILURE() << "accepted runs: 2.5";
+  } catch (const std::exception& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(p), std::string::npos) << msg;
+    EXPECT_NE(msg.find("'runs'"), std::string::npos) << msg;
+  }
+}

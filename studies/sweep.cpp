@@ -59,21 +59,49 @@ Misfit misfitOf(const VariantResult& v, const MeasuredData& m, const std::vector
 
 MeasuredData synthesize(const VariantResult& v, double dp_sd_N, double sinkage_sd_m, std::uint64_t seed,
                         std::map<std::string, std::string> meta) {
+  return synthesize(std::vector<VariantResult>{v}, dp_sd_N, sinkage_sd_m, seed, std::move(meta));
+}
+
+MeasuredData synthesize(const std::vector<VariantResult>& runs, double dp_sd_N, double sinkage_sd_m, std::uint64_t seed,
+                        std::map<std::string, std::string> meta) {
   if (!(dp_sd_N > 0) || !(sinkage_sd_m > 0)) throw std::invalid_argument("synthetic data: the spreads must be > 0");
-  if (v.cases.empty()) throw std::invalid_argument("synthetic data: variant '" + v.name + "' has no finished case");
+  if (runs.empty()) throw std::invalid_argument("synthetic data: no variant given");
+  for (const auto& v : runs)
+    if (v.cases.empty()) throw std::invalid_argument("synthetic data: variant '" + v.name + "' has no finished case");
   SeededGauss gauss(seed);
   MeasuredData d;
   d.meta = std::move(meta);
-  d.load_N = v.cases.front().summary.load_N;
-  for (const auto& c : v.cases) {
-    if (c.omega_rad_s != v.cases.front().omega_rad_s) continue;
+  d.load_N = runs.front().cases.front().summary.load_N;
+  const int n = static_cast<int>(runs.size());
+  if (n > 1) d.meta["runs"] = std::to_string(n), d.runs = n;
+  // Each variant is one repeated run, measured with noise; a row is their mean and its spread
+  // their standard deviation (never below the noise's), as a lab reports repeated tests.
+  const auto& first = runs.front();
+  for (const auto& c : first.cases) {
+    if (c.omega_rad_s != first.cases.front().omega_rad_s) continue;
+    std::vector<double> dp, sk;
+    for (const auto& v : runs)
+      for (const auto& k : v.cases)
+        if (std::abs(k.slip - c.slip) < 1e-9 && k.omega_rad_s == c.omega_rad_s) {
+          dp.push_back(k.summary.dp_N + dp_sd_N * gauss());
+          sk.push_back(k.summary.sinkage_m + sinkage_sd_m * gauss());
+          break;
+        }
+    if (static_cast<int>(dp.size()) != n) continue;  // a slip every run has
+    auto meanSd = [&](const std::vector<double>& x, double floor_sd, double& sd) {
+      double m = 0, ss = 0;
+      for (double y : x) m += y / n;
+      for (double y : x) ss += (y - m) * (y - m);
+      sd = n > 1 ? std::max(floor_sd, std::sqrt(ss / (n - 1))) : floor_sd;
+      return m;
+    };
     MeasuredPoint p;
     p.slip = c.slip;
-    p.dp_N = c.summary.dp_N + dp_sd_N * gauss();
-    p.sinkage_m = c.summary.sinkage_m + sinkage_sd_m * gauss();
-    p.dp_sd_N = dp_sd_N, p.sinkage_sd_m = sinkage_sd_m;
+    p.dp_N = meanSd(dp, dp_sd_N, p.dp_sd_N);
+    p.sinkage_m = meanSd(sk, sinkage_sd_m, p.sinkage_sd_m);
     d.points.push_back(p);
   }
+  if (d.points.empty()) throw std::invalid_argument("synthetic data: the variants share no slip");
   std::sort(d.points.begin(), d.points.end(), [](auto& a, auto& b) { return a.slip < b.slip; });
   return d;
 }

@@ -117,6 +117,11 @@ class SeededGauss {
 /// source (say it is synthetic).
 MeasuredData synthesize(const VariantResult& v, double dp_sd_N, double sinkage_sd_m, std::uint64_t seed,
                         std::map<std::string, std::string> meta);
+/// The same from several variants taken as repeated runs (e.g. the same model with the wheel
+/// started at different places): each run gets the noise, a row is their mean, its spread their
+/// standard deviation (at least the noise's), and the data say `runs: N`.
+MeasuredData synthesize(const std::vector<VariantResult>& runs, double dp_sd_N, double sinkage_sd_m, std::uint64_t seed,
+                        std::map<std::string, std::string> meta);
 /// A finished sweep's variant read back from <dir>/sweep.json and its case folders.
 VariantResult readVariant(const std::string& sweep_dir, const std::string& variant);
 

@@ -144,11 +144,12 @@ int main(int argc, char** argv) {
   bool sw_report = false;
   sw->add_flag("--report", sw_report, "run nothing: write the tables, plot and report from the cases finished so far");
   auto* sy = app.add_subcommand("synth-data", "synthetic measured data (CSV) from a finished sweep variant plus seeded noise");
-  std::string sy_dir, sy_variant = "base", sy_out, sy_source, sy_soil = "DEM bed of the sweep's config", sy_wheel;
+  std::string sy_dir, sy_out, sy_source, sy_soil = "DEM bed of the sweep's config", sy_wheel;
   double sy_dp_sd = 2.0, sy_sink_sd_mm = 1.0;
   std::uint64_t sy_seed = 1;
   sy->add_option("SWEEP_DIR", sy_dir, "output folder of a finished interlock sweep")->required();
-  sy->add_option("--variant", sy_variant, "which variant (default: base)");
+  std::vector<std::string> sy_variants;
+  sy->add_option("--variant", sy_variants, "which variant (default: base); several: repeated runs, averaged (the data say runs: N)");
   sy->add_option("--dp-sd-N", sy_dp_sd, "noise and stated spread of DP [N]");
   sy->add_option("--sinkage-sd-mm", sy_sink_sd_mm, "noise and stated spread of sinkage [mm]");
   sy->add_option("--seed", sy_seed, "noise seed");
@@ -346,11 +347,14 @@ int main(int argc, char** argv) {
       return studies::runSweep(plan, sw_jobs, sw_threads);
     }
     if (*sy) {
-      const auto v = studies::readVariant(sy_dir, sy_variant);
+      if (sy_variants.empty()) sy_variants = {"base"};
+      std::vector<studies::VariantResult> vs;
+      std::string names;
+      for (const auto& n : sy_variants) vs.push_back(studies::readVariant(sy_dir, n)), names += (names.empty() ? "" : "+") + n;
       char src[512];
       std::snprintf(src, sizeof src, "synthetic: interlock sweep %s variant %s + Gaussian noise (sd %g N, %g mm, seed %llu)",
-                    sy_dir.c_str(), sy_variant.c_str(), sy_dp_sd, sy_sink_sd_mm, static_cast<unsigned long long>(sy_seed));
-      const auto d = studies::synthesize(v, sy_dp_sd, 1e-3 * sy_sink_sd_mm, sy_seed,
+                    sy_dir.c_str(), names.c_str(), sy_dp_sd, sy_sink_sd_mm, static_cast<unsigned long long>(sy_seed));
+      const auto d = studies::synthesize(vs, sy_dp_sd, 1e-3 * sy_sink_sd_mm, sy_seed,
                                          {{"wheel", sy_wheel.empty() ? "the sweep's wheel" : sy_wheel},
                                           {"soil", sy_soil},
                                           {"source", sy_source.empty() ? std::string(src) : sy_source}});

@@ -243,3 +243,34 @@ TEST(MeasuredRuns, RowsAveragedOverRepeatedRunsWeighByTheirStandardError) {
     EXPECT_NE(msg.find("'runs'"), std::string::npos) << msg;
   }
 }
+
+// synth-data from several variants: each is a repeated run; a row is their mean, its spread their
+// sample sd (at least the noise's), and the data say how many runs.
+TEST(SynthesizeRuns, AveragesRepeatedRunsAndStatesTheirSpread) {
+  auto run = [](const std::string& name, double dp, double sink) {
+    VariantResult v;
+    v.name = name;
+    for (double s : {0.1, 0.5}) {
+      CaseResult c;
+      c.slip = s, c.omega_rad_s = 2;
+      c.summary.dp_N = dp + 10 * s, c.summary.sinkage_m = sink, c.summary.load_N = 20;
+      v.cases.push_back(c);
+    }
+    return v;
+  };
+  const std::vector<VariantResult> vs = {run("a", 1, 0.010), run("b", 3, 0.012), run("c", 5, 0.014)};
+  const double tiny_dp = 1e-9, tiny_sk = 1e-12;  // noise far below the runs' scatter
+  const MeasuredData d = synthesize(vs, tiny_dp, tiny_sk, 7, {{"wheel", "w"}, {"soil", "s"}, {"source", "test"}});
+  EXPECT_EQ(d.runs, 3);
+  EXPECT_EQ(d.meta.at("runs"), "3");
+  ASSERT_EQ(d.points.size(), 2u);
+  EXPECT_NEAR(d.points[0].dp_N, 3 + 1, 1e-6);          // mean of 1, 3, 5 (+ 10 x 0.1)
+  EXPECT_NEAR(d.points[0].dp_sd_N, 2.0, 1e-6);         // sample sd of 1, 3, 5
+  EXPECT_NEAR(d.points[1].sinkage_m, 0.012, 1e-9);
+  EXPECT_NEAR(d.points[1].sinkage_sd_m, 0.002, 1e-9);
+  // One variant: the noise is the stated spread, no runs line.
+  const MeasuredData one = synthesize(vs[0], 2.0, 0.001, 7, {{"wheel", "w"}, {"soil", "s"}, {"source", "test"}});
+  EXPECT_EQ(one.runs, 1);
+  EXPECT_EQ(one.meta.count("runs"), 0u);
+  EXPECT_DOUBLE_EQ(one.points[0].dp_sd_N, 2.0);
+}

@@ -178,7 +178,8 @@ void bootstrap(const PairInput& p, const std::vector<double>& sd_m_dp, const std
 
 struct CandidateRun {
   std::string name;
-  std::vector<int> variants;  ///< plan variant index per level
+  std::vector<int> variants;  ///< plan variant index per level (its first realisation)
+  std::vector<std::vector<int>> realisations;  ///< per level: every realisation's variant
   std::vector<std::string> level_text;
   int parameters = 0;
 };
@@ -285,7 +286,7 @@ DiagnoseConfig loadDiagnoseConfig(const std::string& measured, const std::string
   loadWheelConfig(baseline);  // a bad baseline is named before anything runs
   if (plan.empty()) return c;
   const Reader r = Reader::load(plan);
-  r.onlyKeys({"fit_slips", "replicates", "replicate_by", "candidates", "triaxial", "p_value", "min_aic_gain", "runs_dir", "output", "jobs",
+  r.onlyKeys({"fit_slips", "replicates", "replicate_by", "candidate_replicates", "candidates", "triaxial", "p_value", "min_aic_gain", "runs_dir", "output", "jobs",
               "threads"});
   if (r.has("fit_slips")) {
     c.fit_slips = r.numbers("fit_slips", -0.999, 1, "(slip)");
@@ -293,6 +294,8 @@ DiagnoseConfig loadDiagnoseConfig(const std::string& measured, const std::string
       if (!m.at(s)) r.fail("fit_slips", "slip " + std::to_string(s) + " is not in the measured data " + measured);
   }
   c.replicates = static_cast<int>(r.number("replicates", 1, 8, "(realisations of the baseline)", c.replicates));
+  c.candidate_replicates = static_cast<int>(
+      r.number("candidate_replicates", 1, 8, "(realisations of each candidate level)", c.candidate_replicates));
   if (r.has("replicate_by")) {
     const std::string b = r.text("replicate_by");
     if (b != "bed-seed" && b != "start-x") r.fail("replicate_by", "'" + b + "' is unknown; use bed-seed or start-x");
@@ -516,9 +519,20 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
   const auto cands_in = c.candidates_given ? c.candidates : defaultCandidates(base_cfg);
   std::vector<CandidateRun> cands;
   for (const auto& d : cands_in) {
-    CandidateRun cr{d.name, {}, {}, d.parameters};
+    CandidateRun cr{d.name, {}, {}, {}, d.parameters};
     for (std::size_t j = 0; j < d.levels.size(); ++j) {
-      cr.variants.push_back(variant(d.levels.size() == 1 ? d.name : d.name + "-" + std::to_string(j + 1), d.levels[j]));
+      const std::string name = d.levels.size() == 1 ? d.name : d.name + "-" + std::to_string(j + 1);
+      std::vector<int> rv;
+      for (int k = 0; k < c.candidate_replicates; ++k) {
+        YAML::Node set = YAML::Clone(d.levels[j]);
+        if (k > 0 && by_x)  // the baseline's realisations: the same wheel start positions or bed seeds
+          set["rig"]["start_x_m"] = num(base_cfg.rig.startX() + k * base_cfg.bed_spec.grain.size.d_m);
+        else if (k > 0)
+          set["bed"]["bed"]["seed"] = static_cast<unsigned long long>(base_cfg.bed_spec.seed + k);
+        rv.push_back(variant(k == 0 ? name : name + "-r" + std::to_string(k + 1), set));
+      }
+      cr.variants.push_back(rv.front());
+      cr.realisations.push_back(rv);
       cr.level_text.push_back(flowText(d.levels[j]));
     }
     cands.push_back(cr);
@@ -529,7 +543,8 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
     for (double s : fit) std::cerr << " " << s;
     std::cerr << "; held back";
     for (double s : held) std::cerr << " " << s;
-    std::cerr << "), baseline x " << reps << " realisations + " << cands.size() << " candidates = " << plan.variants.size()
+    std::cerr << "), baseline x " << reps << " realisations + " << cands.size() << " candidates x "
+              << c.candidate_replicates << " = " << plan.variants.size()
               << " variants, " << plan.variants.size() * slips.size() << " cases on " << farm->describe() << "; runs in "
               << plan.out_dir << "\n";
   }
@@ -602,7 +617,22 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
     CandidateInput ci;
     ci.name = cr.name, ci.parameters = cr.parameters;
     ci.incomplete_note = " (see error.txt in " + plan.out_dir + ")";
-    for (int v : cr.variants) ci.levels.push_back(predictionOf(v)), ci.complete.push_back(res[v].complete);
+    for (const auto& rv : cr.realisations) {
+      // A level with several realisations: their mean, with the realisation variance / R.
+      std::vector<Prediction> ps;
+      bool done = true;
+      for (int v : rv) ps.push_back(predictionOf(v)), done = done && res[v].complete;
+      Prediction m = ps.front();
+      if (done && ps.size() > 1)
+        for (std::size_t i = 0; i < m.slip.size(); ++i) {
+          double dp = 0, sk = 0, vdp = 0, vsk = 0;
+          for (const auto& q : ps) dp += q.dp_N[i], sk += q.sink_m[i], vdp += q.var_dp[i], vsk += q.var_sink[i];
+          const double n = static_cast<double>(ps.size());
+          m.dp_N[i] = dp / n, m.sink_m[i] = sk / n, m.var_dp[i] = vdp / (n * n), m.var_sink[i] = vsk / (n * n);
+          for (const auto& q : ps) m.steady[i] = m.steady[i] && q.steady[i];
+        }
+      ci.levels.push_back(m), ci.complete.push_back(done);
+    }
     cin.push_back(ci);
   }
   const Decision D = decide(meas, base, base_complete, slips, fit, held, cin, c.p_value, c.min_aic_gain);

@@ -35,6 +35,8 @@
 ///   replicates: 2                   # baseline realisations (1: no scatter estimate; SE only)
 ///   replicate_by: bed-seed          # or start-x: the same bed, the wheel started k grain sizes
 ///                                   # further on (no new bed; misses bed-to-bed scatter)
+///   candidate_replicates: 1         # realisations of each candidate level, made the same way;
+///                                   # their mean is scored (a single run is as noisy as one)
 ///   candidates:                     # replaces the defaults
 ///     - name: rolling-resistance
 ///       levels: [{grain_contact: {rolling_friction: 0.1}}, {grain_contact: {rolling_friction: 0.3}}]
@@ -66,6 +68,7 @@ struct DiagnoseConfig {
   std::vector<double> fit_slips;                   ///< empty: the default rule
   int replicates = 2;
   bool replicate_by_start_x = false;  ///< else by bed seed
+  int candidate_replicates = 1;       ///< realisations of each candidate level (as the baseline's)
   bool candidates_given = false;
   std::vector<DiagnoseCandidate> candidates;
   bool triaxial = true;

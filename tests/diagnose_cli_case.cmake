@@ -5,6 +5,7 @@
 # physics (at this scale one run scatters by ~2.6 N and ~1.8 mm, as much as the effects; the
 # decision rule is tested on known curves in tests/unit/studies/test_diagnose.cpp):
 #  - diagnosis.json has the documented fields; the report and plot are written;
+#  - candidates run as two realisations, like the baseline (their mean is scored);
 #  - the second diagnosis, sharing the runs folder, runs no case again;
 #  - bad input (measured data, plan) is named with the file and the field, exit != 0.
 # -DCMD=interlock -DWORK=folder
@@ -20,6 +21,7 @@ output: {dir: truth}
 ")
 file(WRITE ${WORK}/plan.yaml "replicates: 2
 replicate_by: start-x
+candidate_replicates: 2
 triaxial: false
 candidates:
   - {name: rolling-resistance, levels: [{grain_contact: {rolling_friction: 0.3}}]}
@@ -64,6 +66,10 @@ foreach(v rolling none)
   string(JSON verdict GET "${J}" verdict)
   string(JSON fresh GET "${J}" cost cases_run_now)
   message(STATUS "data with ${v}: ${verdict} (${fresh} cases run)")
+  # Candidate realisations: the wheel started where the baseline's second realisation starts.
+  if(NOT EXISTS ${WORK}/runs/refit-r2/slip_+0.700_w10.00/summary.json)
+    message(FATAL_ERROR "diagnose ${v}: the second realisation of the refit candidate was not run")
+  endif()
   if(v STREQUAL "none" AND NOT fresh EQUAL 0)
     message(FATAL_ERROR "the second diagnosis ran ${fresh} cases again instead of reusing the shared runs folder")
   endif()

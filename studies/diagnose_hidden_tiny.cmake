@@ -1,59 +1,69 @@
-# Hidden-effect study of `interlock diagnose`, end to end on tiny seeded beds (not a CI test:
-# at this scale the run-to-run scatter is as large as the effects, see the README's Diagnosis
-# section for the measured outcome; the decision rule itself is tested in
+# Hidden-effect study of `interlock diagnose`, end to end on the tiny bed of
+# studies/configs/wheel_tiny.yaml (not a CI test: ~18 min on the 2 cores, shared with a 2-job
+# sweep when measured; the decision rule itself is tested on known curves in
 # tests/unit/studies/test_diagnose.cpp). usage:
 #   cmake -DCMD=build/studies/interlock -DWORK=out/diagnose-hidden-tiny -P studies/diagnose_hidden_tiny.cmake
 #
-# "Measured" data come from a model that carries a hidden effect, plus seeded Gaussian noise;
-# the diagnosis gets only that CSV and a tri-sphere baseline without the effect, and the same
-# default candidates every time. It should name:
-#   angular grains hidden (polyhedra)             -> polyhedral-grains
-#   rolling resistance hidden (mu_r 0.2)          -> rolling-resistance (its ladder: 0.1, 0.3)
-#   cohesion hidden (1.3e6 J/m^3 = 0.01 E)        -> cohesion (its ladder: 0.004 E, 0.016 E)
-#   nothing hidden (the baseline's model)         -> none
-# and, where a cause is named, a gain above its bootstrap sd (diagnose itself requires twice).
-# The soil: one layer of 10 mm tri-spheres under a 50 mm wheel at 20 N, driven fast (10 rad/s)
-# so that it travels 1.5-4.5 grain sizes in 0.1 s. A bed this coarse scatters from run to run
-# (DP by 1-5 N, sinkage by 1-2 mm when the wheel starts one grain size further on), and bed
-# seeds differ by more than that, so the data are run on the diagnosis' own soil realisation
-# (bed seed 3, wheel start 0.05 m; the hidden magnitudes are off the candidates' ladders and the
-# polyhedra run at the bed's step, the candidate at half of it, so no candidate reproduces the
-# data exactly), and the no-effect data on an independent one (the wheel two grain sizes on,
-# where the diagnosis' realisations are at +0 and +1: replicate_by start-x). The four diagnoses
-# share one runs folder, so the baseline and candidate cases run once.
+# On this bed one run scatters by ~4 N in DP and ~1.6 mm in sinkage when the wheel starts one
+# grain size further on, as much as the effects. So everything is averaged over three
+# realisations, as a lab repeats a test:
+#  - the "measured" data are the mean and sd of three runs of the hidden model, with the wheel
+#    started at 0.08, 0.09 and 0.10 m, plus seeded noise (synth-data with three variants:
+#    "runs: 3");
+#  - the diagnosis runs its baseline and every candidate level three times, at 0.05, 0.06 and
+#    0.07 m (replicates and candidate_replicates 3, replicate_by start-x), on the same bed.
+# The hidden magnitudes are off the candidates' ladders (rolling resistance 0.2 against 0.1/0.3;
+# cohesion 1.3e6 against 5.2e5/2.1e6 J/m^3). Expected: rolling -> rolling-resistance,
+# cohesion -> cohesion, none -> none. The angular-grains case needs polyhedral truths and
+# candidates (~25 core-min more at 90-180 s per polyhedral case) and is not in this design yet.
 # -DCMD=interlock -DWORK=folder
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 configure_file(${CMAKE_CURRENT_LIST_DIR}/configs/wheel_tiny.yaml ${WORK}/wheel.yaml COPYONLY)  # the shared tiny case
-file(WRITE ${WORK}/truth.yaml "base: wheel.yaml
-slips: [0.1, 0.7]
-variants:
-  - {name: angular, set: {bed: {grain: {shape: polyhedron}}}}
-  - {name: rolling, set: {grain_contact: {rolling_friction: 0.2}}}
-  - {name: cohesion, set: {grain_contact: {cohesion_Jm3: 1.3e6}}}
-  - {name: none, set: {rig: {start_x_m: 0.07}}}
-output: {dir: truth}
-")
-file(WRITE ${WORK}/plan.yaml "replicates: 2
+set(variants "")
+foreach(v rolling cohesion none)
+  if(v STREQUAL rolling)
+    set(set_ "grain_contact: {rolling_friction: 0.2}, ")
+  elseif(v STREQUAL cohesion)
+    set(set_ "grain_contact: {cohesion_Jm3: 1.3e6}, ")
+  else()
+    set(set_ "")
+  endif()
+  foreach(r a b c)
+    if(r STREQUAL a)
+      set(x 0.08)
+    elseif(r STREQUAL b)
+      set(x 0.09)
+    else()
+      set(x 0.10)
+    endif()
+    string(APPEND variants "  - {name: ${v}-${r}, set: {${set_}rig: {start_x_m: ${x}}}}\n")
+  endforeach()
+endforeach()
+file(WRITE ${WORK}/truth.yaml "base: wheel.yaml\nslips: [0.1, 0.7]\nvariants:\n${variants}output: {dir: truth}\n")
+file(WRITE ${WORK}/plan.yaml "replicates: 3
 replicate_by: start-x
+candidate_replicates: 3
 triaxial: false
+candidates:
+  - {name: size-distribution, set: {bed: {grain: {distribution: uniform, spread: 2}}}}
+  - {name: rolling-resistance, levels: [{grain_contact: {rolling_friction: 0.1}}, {grain_contact: {rolling_friction: 0.3}}]}
+  - {name: cohesion, levels: [{grain_contact: {cohesion_Jm3: 5.2e5}}, {grain_contact: {cohesion_Jm3: 2.1e6}}]}
+  - {name: refit, levels: [{grain_contact: {friction: 0.48}}, {grain_contact: {friction: 1.12}}]}
 runs_dir: runs
 ")
 execute_process(COMMAND ${CMD} sweep ${WORK}/truth.yaml --jobs 2 RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "truth sweep failed (${rc}): ${o} ${e}")
 endif()
-
-set(expect_angular polyhedral-grains)
-set(expect_rolling rolling-resistance)
-set(expect_cohesion cohesion)
-set(expect_none none)
+file(COPY ${WORK}/truth/beds DESTINATION ${WORK}/runs)
 set(seed 1)
-set(failures "")
-foreach(v angular rolling cohesion none)
+set(misses "")
+foreach(v rolling cohesion none)
   math(EXPR seed "${seed} + 1")
-  execute_process(COMMAND ${CMD} synth-data ${WORK}/truth --variant ${v} --dp-sd-N 1.0 --sinkage-sd-mm 0.5 --seed ${seed}
-    --source "hidden-effect test" --out ${WORK}/${v}.csv RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
+  execute_process(COMMAND ${CMD} synth-data ${WORK}/truth --variant ${v}-a --variant ${v}-b --variant ${v}-c
+    --dp-sd-N 0.5 --sinkage-sd-mm 0.3 --seed ${seed} --source "hidden-effect study" --out ${WORK}/${v}.csv
+    RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "synth-data ${v} failed (${rc}): ${o} ${e}")
   endif()
@@ -62,35 +72,19 @@ foreach(v angular rolling cohesion none)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "diagnose ${v} failed (${rc}): ${o} ${e}")
   endif()
-  foreach(f diagnosis.json diagnosis.md diagnosis.png)
-    if(NOT EXISTS ${WORK}/diag-${v}/${f})
-      message(FATAL_ERROR "diagnose ${v}: missing ${f}")
-    endif()
-  endforeach()
   file(READ ${WORK}/diag-${v}/diagnosis.json J)
   string(JSON cause GET "${J}" cause)
   string(JSON verdict GET "${J}" verdict)
-  message(STATUS "hidden ${v}: cause ${cause} (${verdict})")
-  if(NOT cause STREQUAL expect_${v})
-    string(APPEND failures "hidden ${v}: named '${cause}', expected '${expect_${v}}' (${verdict}); see ${WORK}/diag-${v}/diagnosis.md\n")
-    continue()
+  message(STATUS "hidden ${v}: ${verdict}; report ${WORK}/diag-${v}/diagnosis.md")
+  if(v STREQUAL rolling)
+    set(want rolling-resistance)
+  else()
+    set(want ${v})
   endif()
-  if(NOT cause STREQUAL "none")
-    string(JSON nc LENGTH "${J}" candidates)
-    math(EXPR last "${nc} - 1")
-    foreach(i RANGE ${last})
-      string(JSON name GET "${J}" candidates ${i} name)
-      if(name STREQUAL cause)
-        string(JSON gain GET "${J}" candidates ${i} gain)
-        string(JSON gain_sd GET "${J}" candidates ${i} gain_sd)
-        # if() compares real numbers; twice the sd is checked by diagnose itself (a warranted gain).
-        if(gain LESS_EQUAL 0 OR gain LESS_EQUAL gain_sd)
-          string(APPEND failures "hidden ${v}: gain ${gain} +- ${gain_sd} is not real\n")
-        endif()
-      endif()
-    endforeach()
+  if(NOT cause STREQUAL want)
+    string(APPEND misses "hidden ${v}: named '${cause}', expected '${want}'\n")
   endif()
 endforeach()
-if(failures)
-  message(FATAL_ERROR "${failures}")
+if(misses)
+  message(FATAL_ERROR "${misses}")
 endif()

@@ -5,6 +5,7 @@
 # ~20 min): the runs folder is shared by both examples, so every case runs once.
 replicates: 2
 replicate_by: start-x    # realisations: the wheel started 0 and 1 grain size on (one bed)
+candidate_replicates: 2  # each candidate level as many times (single runs misnamed the tiny study's data)
 candidates:
   - name: polyhedral-grains
     set: {bed: {grain: {shape: polyhedron}}, rig: {dt_scale: 0.5}}

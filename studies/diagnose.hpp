@@ -7,11 +7,12 @@
 ///  1. The baseline (a wheel config) is run at the measured slips and load, as `replicates`
 ///     realisations (bed seeds seed, seed+1, ..., or wheel start positions): their mean is the
 ///     baseline prediction and their scatter the simulation's own noise (pooled over slips; per
-///     slip, floored at a quarter of the pooled, with 3 or more realisations). Residuals per slip and per mobility regime:
-///     low (i < 0.3, peak soil strength), intermediate (0.3 <= i <= 0.6, residual strength),
-///     high (i > 0.6, residual strength and sinkage).
+///     slip, floored at a quarter of the pooled, with 3 or more realisations). Residuals per
+///     slip and per mobility regime: low (i < 0.3, peak soil strength), intermediate
+///     (0.3 <= i <= 0.6, residual strength), high (i > 0.6, residual strength and sinkage).
 ///  2. Evidence: is the misfit systematic or within noise (chi2 and its p-value, with
-///     sigma^2 = measured spread^2 + realisation variance / realisations), where it is (the regime
+///     sigma^2 = (measured spread / sqrt(runs))^2 + realisation variance / realisations; `runs`
+///     from the data's `# runs:` line, default 1), where it is (the regime
 ///     with the largest share of chi2, the sign of the DP and sinkage residuals there), the sinkage
 ///     pattern (the slope of sinkage with slip, simulated against measured), and the triaxial curve
 ///     of the baseline material (strain at peak, peak against residual friction angle).

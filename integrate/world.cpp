@@ -130,10 +130,15 @@ struct World::Impl {
   std::vector<double> wall_worst;
   std::vector<int> wall_worst_id;  ///< the wall of wall_worst (for the guard's message)
   std::vector<Hot> hot;
-  std::vector<int> wall_used;  // wall contacts per particle this step
+  std::vector<int> wall_used;  // occupied wall slots per particle after the last force evaluation
   int nmat = 0;
   std::vector<std::pair<Vec3, Vec3>> mesh_aabb;  // mesh frame
   const laws::PairParams& params(int a, int b) const { return pp[a * nmat + b]; }
+  void countWallSlots(int n) {
+    wall_used.assign(n, 0);
+    for (int i = 0; i < n; ++i)
+      for (int e = wall_off[i]; e < wall_off[i + 1]; ++e) wall_used[i] += wall[e].wall >= 0;
+  }
   void buildAdjacency(int n) {
     adj_off.assign(n + 1, 0);
     for (const auto& p : pairs) ++adj_off[p.i + 1], ++adj_off[p.j + 1];
@@ -297,6 +302,7 @@ void World::ensureReady() {
   std::vector<WallSlot> old = std::move(I.wall);
   I.wall.assign(I.wall_off.back(), {});
   for (size_t k = 0; k < std::min(old.size(), I.wall.size()); ++k) I.wall[k] = old[k];
+  I.countWallSlots(static_cast<int>(s_.size()));
   if (dt_ <= 0) dt_ = suggestTimeStep();
   ready_ = true;
   rebuildNeighbours();
@@ -386,6 +392,7 @@ void World::rebuildNeighbours() {
   // History pool, and carry-over from the previous list (both sorted by (i, j)).
   std::vector<HistSlot> hist;
   std::vector<Vec3> warm(pairs.size(), Vec3::Zero());
+  std::vector<int> contacts(pairs.size(), 0);  // carried too: the pair loop reads it as "has history"
   int off = 0;
   for (auto& p : pairs) {
     p.hist_off = off;
@@ -402,13 +409,14 @@ void World::rebuildNeighbours() {
     if (o < I.pairs.size() && I.pairs[o].i == p.i && I.pairs[o].j == p.j) {
       std::copy_n(I.hist.begin() + I.pairs[o].hist_off, p.cap, hist.begin() + p.hist_off);
       warm[k] = I.warm[o];
+      contacts[k] = I.pair_contacts[o];
     }
   }
   I.pairs = std::move(pairs);
   I.hist = std::move(hist);
   I.warm = std::move(warm);
   I.pair_out.assign(I.pairs.size(), {});
-  I.pair_contacts.assign(I.pairs.size(), 0);
+  I.pair_contacts = std::move(contacts);
   I.pair_overlap.assign(I.pairs.size(), 0.0);
   I.x_at_build = s_.x;
   // Per-particle pair lists in pair order: the force sum then runs in parallel over particles
@@ -446,9 +454,13 @@ void World::computeForces() {
   for (int k = 0; k < np; ++k) {
     const Pair& p = I.pairs[k];
     // Most listed pairs are not in contact (the skin): touch their memory as little as possible.
+    // A pair holds history exactly when it touched last step (untouched slots are cleared at the
+    // end of each step), so pairs that did not touch skip their slots' cache lines entirely.
     HistSlot* hs = I.hist.data() + p.hist_off;
-    for (int c = 0; c < p.cap; ++c)
-      if (hs[c].key >= 0) hs[c].touched = false;
+    const bool had = I.pair_contacts[k] > 0;
+    if (had)
+      for (int c = 0; c < p.cap; ++c)
+        if (hs[c].key >= 0) hs[c].touched = false;
     Manifold m;
     Status st = Status::Ok;
     const Hot& hi = I.hot[p.i];
@@ -487,8 +499,9 @@ void World::computeForces() {
       }
       I.pair_out[k] = sum;
     }
-    for (int c = 0; c < p.cap; ++c)
-      if (hs[c].key >= 0 && !hs[c].touched) hs[c] = HistSlot{};  // the contact ended: its history goes
+    if (had)
+      for (int c = 0; c < p.cap; ++c)
+        if (hs[c].key >= 0 && !hs[c].touched) hs[c] = HistSlot{};  // the contact ended: its history goes
     I.pair_contacts[k] = m.n;
     I.pair_overlap[k] = worst;
   }
@@ -498,7 +511,6 @@ void World::computeForces() {
   // Each particle owns its sums and wall slots: bit-identical whatever the thread count.
   I.wall_worst.resize(n);
   I.wall_worst_id.resize(n);
-  I.wall_used.assign(n, 0);
   // Plane normals and offsets once per step (not once per particle and plane).
   std::vector<Vec3> plane_n(planes_.size());
   std::vector<double> plane_o(planes_.size());
@@ -526,10 +538,15 @@ void World::computeForces() {
     s_.tau[i] = ti;
     I.wall_worst[i] = 0;
     if (walls) {
+      // Most grains touch no wall: their slots (a few cache lines each) are read only when one was
+      // occupied after the last step or a contact is found now.
       WallSlot* ws = I.wall.data() + I.wall_off[i];
       const int cap = I.wall_off[i + 1] - I.wall_off[i];
-      for (int e = 0; e < cap; ++e)
-        if (ws[e].wall >= 0) ws[e].touched = false;
+      const bool had = I.wall_used[i] > 0;
+      bool found = false;
+      if (had)
+        for (int e = 0; e < cap; ++e)
+          if (ws[e].wall >= 0) ws[e].touched = false;
       const Kin A = kin(i);
       const ShapeRef& ref = refs_[s_.shape[i]];
       const Pose Xi = poseOf(s_, i);
@@ -539,6 +556,7 @@ void World::computeForces() {
       auto apply = [&](int wall, const Contact& c, const Kin& W, int mat) {
         // Match the surface contact of the previous step: same wall and sub-body, normal within
         // 30 degrees (a grain sliding across mesh triangles keeps its tangential history).
+        found = true;
         WallSlot* s = nullptr;
         double best = std::cos(M_PI / 6);
         for (int e = 0; e < cap; ++e)
@@ -597,9 +615,10 @@ void World::computeForces() {
         }
       }
       int used = 0;
-      for (int e = 0; e < cap; ++e)
-        if (ws[e].wall >= 0 && !ws[e].touched) ws[e] = WallSlot{};
-        else if (ws[e].wall >= 0) ++used;
+      if (had || found)
+        for (int e = 0; e < cap; ++e)
+          if (ws[e].wall >= 0 && !ws[e].touched) ws[e] = WallSlot{};
+          else if (ws[e].wall >= 0) ++used;
       I.wall_used[i] = used;
       s_.f[i] += F;
       s_.tau[i] += T;
@@ -1018,6 +1037,7 @@ std::unique_ptr<World> World::load(binio::Reader& r, int threads) {
     r.fail("pair force arrays are inconsistent (damaged file)");
   I.pair_overlap.assign(I.pairs.size(), 0.0);
   I.buildAdjacency(static_cast<int>(n));
+  I.countWallSlots(static_cast<int>(n));
   W->ready_ = true;
   return W;
 }

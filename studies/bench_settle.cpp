@@ -4,6 +4,7 @@
 #include <sys/resource.h>
 
 #include <chrono>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 namespace interlock::studies {
@@ -21,6 +22,7 @@ std::string SettleBenchResult::json() const {
                       {"dense_particle_steps_per_s", dense_particle_steps_per_s},
                       {"contacts_per_particle", contacts_per_particle},
                       {"peak_rss_mb", peak_rss_mb},
+                      {"state_hash", state_hash},
                       {"profile_s", {{"integrate", profile.integrate}, {"neighbours", profile.neighbours},
                                      {"pairs", profile.pairs}, {"particles", profile.particles},
                                      {"serial", profile.serial}, {"guard", profile.guard}}}};
@@ -53,6 +55,10 @@ SettleBenchResult runSettleBench(const scenes::SettleBoxParams& p, int steps) {
   r.threads = p.world.threads;
   r.dt_s = w->dt();
   r.profile = w->profile();
+  // The final state's hash: an optimisation that keeps the physics keeps this (bit for bit).
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(w->stateHash()));
+  r.state_hash = hex;
   return r;
 }
 

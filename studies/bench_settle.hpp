@@ -13,6 +13,7 @@ struct SettleBenchResult {
   double setup_s = 0, dt_s = 0;
   int particles = 0, steps = 0, threads = 0;
   std::string shape;
+  std::string state_hash;  ///< World::stateHash() after the last step, hex
   World::Profile profile;
   std::string json() const;
 };

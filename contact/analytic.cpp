@@ -5,27 +5,6 @@
 
 namespace interlock::analytic {
 
-bool sphereSphere(double ra, const Vec3& ca, double rb, const Vec3& cb, Contact& c) {
-  const Vec3 d = cb - ca;
-  const double dist2 = d.squaredNorm(), rs = ra + rb;
-  if (dist2 > rs * rs) return false;
-  const double dist = std::sqrt(dist2);
-  c.normal = dist > 0 ? Vec3(d / dist) : Vec3::UnitZ();  // concentric tie: +z (contract)
-  c.depth_m = rs - dist;
-  c.point_m = ca + c.normal * (ra - 0.5 * c.depth_m);
-  return true;
-}
-
-bool spherePlane(double r, const Vec3& c_W, const Pose& X_WP, Contact& c) {
-  const Vec3 n = X_WP.orientation * Vec3::UnitZ();  // outward wall normal
-  const double h = n.dot(c_W - X_WP.position_m);    // height of the centre above the wall
-  if (h > r) return false;
-  c.normal = -n;
-  c.depth_m = r - h;
-  c.point_m = c_W - n * (0.5 * (r + h));
-  return true;
-}
-
 // Ericson, Real-Time Collision Detection (2005), 5.1.5, with the Voronoi feature recorded.
 Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c,
                             int& feature) {

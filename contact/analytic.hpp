@@ -1,12 +1,32 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// Closed-form narrowphase overrides. Same contract as narrowphase.hpp; A is the first argument.
+#include <cmath>
+
 #include "contact/narrowphase.hpp"
 
 namespace interlock::analytic {
 
-bool sphereSphere(double ra, const Vec3& ca, double rb, const Vec3& cb, Contact& c);
-bool spherePlane(double r, const Vec3& c_W, const Pose& X_WP, Contact& c);
+/// Inline: the pair loop of a sphere bed calls these once per listed pair or grain and wall.
+inline bool sphereSphere(double ra, const Vec3& ca, double rb, const Vec3& cb, Contact& c) {
+  const Vec3 d = cb - ca;
+  const double dist2 = d.squaredNorm(), rs = ra + rb;
+  if (dist2 > rs * rs) return false;
+  const double dist = std::sqrt(dist2);
+  c.normal = dist > 0 ? Vec3(d / dist) : Vec3::UnitZ();  // concentric tie: +z (contract)
+  c.depth_m = rs - dist;
+  c.point_m = ca + c.normal * (ra - 0.5 * c.depth_m);
+  return true;
+}
+inline bool spherePlane(double r, const Vec3& c_W, const Pose& X_WP, Contact& c) {
+  const Vec3 n = X_WP.orientation * Vec3::UnitZ();  // outward wall normal
+  const double h = n.dot(c_W - X_WP.position_m);    // height of the centre above the wall
+  if (h > r) return false;
+  c.normal = -n;
+  c.depth_m = r - h;
+  c.point_m = c_W - n * (0.5 * (r + h));
+  return true;
+}
 /// Closest point of triangle (a, b, c) to p; `feature` 0 interior, 1 edge, 2 vertex.
 Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c,
                             int& feature);

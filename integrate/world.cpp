@@ -425,32 +425,37 @@ void World::rebuildNeighbours() {
   ++rebuilds_;
 }
 
+void World::fillHot(int i) {
+  Hot& h = impl_->hot[i];
+  h.x = s_.x[i];
+  h.v = s_.v[i];
+  h.w = s_.omega(i);
+  h.m = s_.mass[i];
+  h.I = s_.inertia_mean[i];
+  h.hertz_r = s_.hertz_r[i];
+  h.bound_r = s_.bound_r[i];
+  h.material = s_.material[i];
+  h.kind = refs_[s_.shape[i]].kind;
+  h.sphere_r = h.kind == ShapeKind::Sphere ? refs_[s_.shape[i]].as<Sphere>().radius_m : 0.0;
+}
+
 void World::computeForces() {
   Impl& I = *impl_;
   const int n = static_cast<int>(s_.size());
   const double dt = dt_;
   I.hot.resize(n);
 #pragma omp parallel for schedule(static) num_threads(cfg_.threads)
-  for (int i = 0; i < n; ++i) {
-    Hot& h = I.hot[i];
-    h.x = s_.x[i];
-    h.v = s_.v[i];
-    h.w = s_.omega(i);
-    h.m = s_.mass[i];
-    h.I = s_.inertia_mean[i];
-    h.hertz_r = s_.hertz_r[i];
-    h.bound_r = s_.bound_r[i];
-    h.material = s_.material[i];
-    h.kind = refs_[s_.shape[i]].kind;
-    h.sphere_r = h.kind == ShapeKind::Sphere ? refs_[s_.shape[i]].as<Sphere>().radius_m : 0.0;
-  }
+  for (int i = 0; i < n; ++i) fillHot(i);
   auto kin = [&](int i) {
     const Hot& h = I.hot[i];
     return Kin{h.x, h.v, h.w, h.m, h.I};
   };
   const int np = static_cast<int>(I.pairs.size());
   const double tp0 = omp_get_wtime();
-#pragma omp parallel for schedule(dynamic, 256) num_threads(cfg_.threads)
+#pragma omp parallel num_threads(cfg_.threads)
+  {
+  Manifold m;  // one per thread, cleared per pair (not re-initialised: nine contacts' worth)
+#pragma omp for schedule(dynamic, 256)
   for (int k = 0; k < np; ++k) {
     const Pair& p = I.pairs[k];
     // Most listed pairs are not in contact (the skin): touch their memory as little as possible.
@@ -461,7 +466,7 @@ void World::computeForces() {
     if (had)
       for (int c = 0; c < p.cap; ++c)
         if (hs[c].key >= 0) hs[c].touched = false;
-    Manifold m;
+    m.clear();
     Status st = Status::Ok;
     const Hot& hi = I.hot[p.i];
     const Hot& hj = I.hot[p.j];
@@ -504,6 +509,7 @@ void World::computeForces() {
         if (hs[c].key >= 0 && !hs[c].touched) hs[c] = HistSlot{};  // the contact ended: its history goes
     I.pair_contacts[k] = m.n;
     I.pair_overlap[k] = worst;
+  }
   }
   const double tp1 = omp_get_wtime();
   prof_.pairs += tp1 - tp0;
@@ -615,10 +621,12 @@ void World::computeForces() {
         }
       }
       int used = 0;
-      if (had || found)
-        for (int e = 0; e < cap; ++e)
+      if (had || found) {
+        for (int e = 0; e < cap; ++e) {
           if (ws[e].wall >= 0 && !ws[e].touched) ws[e] = WallSlot{};
           else if (ws[e].wall >= 0) ++used;
+        }
+      }
       I.wall_used[i] = used;
       s_.f[i] += F;
       s_.tau[i] += T;
@@ -667,7 +675,7 @@ void World::computeForces() {
   prof_.serial += omp_get_wtime() - tp2;
 }
 
-void World::guard() {
+void World::guard(int first) {
   const int n = static_cast<int>(s_.size());
   auto fail = [&](int i, const std::string& what) {
     std::ostringstream os;
@@ -677,13 +685,7 @@ void World::guard() {
        << cfg_.dt_safety << " of it is " << suggestTimeStep() << " s).";
     throw InstabilityError(os.str());
   };
-  // Parallel scan for the first bad particle (a min: independent of order), then report it.
-  int first = n;
-  const double vmax2 = cfg_.max_speed_m_s * cfg_.max_speed_m_s;
-#pragma omp parallel for schedule(static) num_threads(cfg_.threads) reduction(min : first)
-  for (int i = 0; i < n; ++i)
-    if (!(s_.v[i].squaredNorm() <= vmax2) || !s_.x[i].allFinite() || !s_.L[i].allFinite())
-      first = std::min(first, i);
+  // `first` is the first bad particle, found by the step's last pass (n: none).
   if (first < n) {
     const int i = first;
     if (!s_.x[i].allFinite() || !s_.v[i].allFinite() || !s_.L[i].allFinite())
@@ -706,12 +708,15 @@ void World::step(int nsteps) {
   for (int st = 0; st < nsteps; ++st) {
     const double h = dt_;
     const double t0 = omp_get_wtime();
-#pragma omp parallel for schedule(static) num_threads(cfg_.threads)
+    // Kick, drift and the largest displacement since the list was built, in one pass.
+    double maxd2 = 0;
+#pragma omp parallel for schedule(static) num_threads(cfg_.threads) reduction(max : maxd2)
     for (int i = 0; i < n; ++i) {
       s_.v[i] += (0.5 * h * s_.inv_mass[i]) * s_.f[i];
       s_.L[i] += (0.5 * h) * s_.tau[i];
       s_.x[i] += h * s_.v[i];
       s_.q[i] = rotateFree(s_.q[i], s_.L[i], s_.inv_inertia[i], h);
+      maxd2 = std::max(maxd2, (s_.x[i] - I.x_at_build[i]).squaredNorm());
     }
     for (auto& p : planes_) p.X.position_m += h * p.velocity;
     for (auto& m : meshes_) {
@@ -719,25 +724,29 @@ void World::step(int nsteps) {
       const double w = m.omega.norm();
       if (w > 0) m.X.orientation = (Quat(Eigen::AngleAxisd(w * h, m.omega / w)) * m.X.orientation).normalized();
     }
-    double maxd2 = 0;
-#pragma omp parallel for schedule(static) num_threads(cfg_.threads) reduction(max : maxd2)
-    for (int i = 0; i < n; ++i) maxd2 = std::max(maxd2, (s_.x[i] - I.x_at_build[i]).squaredNorm());
     const double t1 = omp_get_wtime();
     prof_.integrate += t1 - t0;
     if (4 * maxd2 > I.skin * I.skin) rebuildNeighbours();
     prof_.neighbours += omp_get_wtime() - t1;
     computeForces();
     const double t2 = omp_get_wtime();
-#pragma omp parallel for schedule(static) num_threads(cfg_.threads)
+    // Second kick, and the guard's scan for the first bad grain (a min: independent of order).
+    // (Fusing this kick into the force loop's per-particle pass and the Hot fill into the drift,
+    // or the overlap maximum into the force loops, measured 5-10 % slower on this VM.)
+    int first_bad = n;
+    const double vmax2 = cfg_.max_speed_m_s * cfg_.max_speed_m_s;
+#pragma omp parallel for schedule(static) num_threads(cfg_.threads) reduction(min : first_bad)
     for (int i = 0; i < n; ++i) {
       s_.v[i] += (0.5 * h * s_.inv_mass[i]) * s_.f[i];
       s_.L[i] += (0.5 * h) * s_.tau[i];
+      if (!(s_.v[i].squaredNorm() <= vmax2) || !s_.x[i].allFinite() || !s_.L[i].allFinite())
+        first_bad = std::min(first_bad, i);
     }
     ++steps_;
     t_ += h;
     const double t3 = omp_get_wtime();
     prof_.integrate += t3 - t2;
-    guard();
+    guard(first_bad);
     prof_.guard += omp_get_wtime() - t3;
   }
 }

@@ -136,8 +136,8 @@ class World {
   std::vector<double> contactForceMagnitudes() const;
   double maxOverlapFraction() const { return max_overlap_frac_; }
   int neighbourRebuilds() const { return rebuilds_; }
-  /// Wall-clock seconds spent per phase since construction: integrate, neighbours, pairs,
-  /// particles (pair sums and walls), serial (reductions, wall loads), guard.
+  /// Wall-clock seconds spent per phase since construction: integrate (kicks, drift, the guard's
+  /// scan), neighbours, pairs, particles (pair sums and walls), serial (wall loads), guard.
   struct Profile {
     double integrate = 0, neighbours = 0, pairs = 0, particles = 0, serial = 0, guard = 0;
   };
@@ -156,8 +156,9 @@ class World {
   void ensureReady();
   void prepareTables();
   void computeForces();
+  void fillHot(int i);  ///< the pair loop's packed copy of particle i
   void rebuildNeighbours();
-  void guard();
+  void guard(int first_bad);  ///< first_bad: first particle failing the speed/NaN scan, or N
 
   WorldConfig cfg_;
   std::vector<AnyShape> shapes_;

@@ -286,7 +286,7 @@ DiagnoseConfig loadDiagnoseConfig(const std::string& measured, const std::string
   loadWheelConfig(baseline);  // a bad baseline is named before anything runs
   if (plan.empty()) return c;
   const Reader r = Reader::load(plan);
-  r.onlyKeys({"fit_slips", "replicates", "replicate_by", "candidate_replicates", "candidates", "triaxial", "p_value", "min_aic_gain", "runs_dir", "output", "jobs",
+  r.onlyKeys({"fit_slips", "replicates", "replicate_by", "candidate_replicates", "candidates", "candidates_if_fits", "triaxial", "p_value", "min_aic_gain", "runs_dir", "output", "jobs",
               "threads"});
   if (r.has("fit_slips")) {
     c.fit_slips = r.numbers("fit_slips", -0.999, 1, "(slip)");
@@ -333,6 +333,11 @@ DiagnoseConfig loadDiagnoseConfig(const std::string& measured, const std::string
       d.parameters = static_cast<int>(v.number("parameters", 0, 10, "(fitted parameters)", d.levels.size() > 1 ? 1 : 0));
       c.candidates.push_back(d);
     }
+  }
+  if (r.has("candidates_if_fits")) {
+    const std::string s = r.text("candidates_if_fits");
+    if (s != "false" && s != "true") r.fail("candidates_if_fits", "give true or false");
+    c.candidates_if_fits = s == "true";
   }
   if (r.has("triaxial")) {
     const YAML::Node& t = r.node()["triaxial"];
@@ -418,7 +423,7 @@ Decision decide(const MeasuredData& meas, const Prediction& base, bool base_comp
     }
     S.complete = S.best_level >= 0;
     if (!S.complete) {
-      S.why = "its runs did not finish" + cands[k].incomplete_note;
+      S.why = cands[k].not_run.empty() ? "its runs did not finish" + cands[k].incomplete_note : cands[k].not_run;
       continue;
     }
     S.fit = scoreOf(S.pred, meas, fit), S.held = scoreOf(S.pred, meas, held), S.all = scoreOf(S.pred, meas, {});
@@ -457,6 +462,73 @@ Decision decide(const MeasuredData& meas, const Prediction& base, bool base_comp
     verdict = "cause: " + cands[cause].name;
   return D;
 }
+
+namespace {
+const CaseResult* caseOf(const VariantResult& v, double s, double omega) {
+  for (const auto& k : v.cases)
+    if (near(k.slip, s) && near(k.omega_rad_s, omega)) return &k;
+  return nullptr;
+}
+
+// The baseline prediction: the mean of its realisations; their pooled scatter is the
+// simulation's own noise (a single realisation of any variant scatters by that much).
+struct BaselineRuns {
+  Prediction base;
+  double v_dp = 0, v_sk = 0;                   ///< realisation variance of one run, pooled
+  int dof = 0;                                 ///< its degrees of freedom
+  std::vector<double> run_var_dp, run_var_sk;  ///< per slip of `base`
+  bool complete = false;                       ///< every measured slip has a baseline mean
+  double runVar(double s, bool dp) const {
+    for (std::size_t i = 0; i < base.slip.size(); ++i)
+      if (near(base.slip[i], s)) return dp ? run_var_dp[i] : run_var_sk[i];
+    return dp ? v_dp : v_sk;
+  }
+};
+
+BaselineRuns baselineOf(const std::vector<VariantResult>& res, const std::vector<int>& base_vars,
+                        const std::vector<double>& slips, double omega) {
+  BaselineRuns R;
+  Prediction& base = R.base;
+  double ss_dp = 0, ss_sk = 0, se2_dp = 0, se2_sk = 0;
+  int& dof = R.dof;
+  int nse = 0;
+  std::vector<double> slip_ss_dp, slip_ss_sk;  // per slip: sum of squares about the mean
+  std::vector<int> slip_n;
+  for (double s : slips) {
+    std::vector<const CaseResult*> ks;
+    for (int v : base_vars)
+      if (const auto* k = caseOf(res[v], s, omega)) ks.push_back(k);
+    if (ks.empty()) continue;
+    double mdp = 0, msk = 0;
+    bool steady = true;
+    for (const auto* k : ks) {
+      mdp += k->summary.dp_N / ks.size(), msk += k->summary.sinkage_m / ks.size(), steady = steady && k->summary.steady;
+      se2_dp += k->summary.dp_se_N * k->summary.dp_se_N, se2_sk += k->summary.sinkage_se_m * k->summary.sinkage_se_m, ++nse;
+    }
+    double a = 0, b = 0;
+    for (const auto* k : ks) a += std::pow(k->summary.dp_N - mdp, 2), b += std::pow(k->summary.sinkage_m - msk, 2);
+    ss_dp += a, ss_sk += b, slip_ss_dp.push_back(a), slip_ss_sk.push_back(b), slip_n.push_back(static_cast<int>(ks.size()));
+    dof += static_cast<int>(ks.size()) - 1;
+    base.slip.push_back(s), base.dp_N.push_back(mdp), base.sink_m.push_back(msk), base.steady.push_back(steady);
+  }
+  // Realisation variance of one run: pooled between realisations, never below the mean
+  // within-run (batch-means) SE^2. With 3 or more realisations a slip gets its own (run-to-run
+  // scatter grows with slip: the wheel passes fewer grains), floored at a quarter of the pooled.
+  R.v_dp = std::max(dof > 0 ? ss_dp / dof : 0.0, nse ? se2_dp / nse : 0.0);
+  R.v_sk = std::max(dof > 0 ? ss_sk / dof : 0.0, nse ? se2_sk / nse : 0.0);
+  R.run_var_dp.assign(base.slip.size(), R.v_dp), R.run_var_sk.assign(base.slip.size(), R.v_sk);
+  for (std::size_t i = 0; i < base.slip.size(); ++i) {
+    if (slip_n[i] >= 3) {
+      R.run_var_dp[i] = std::max(slip_ss_dp[i] / (slip_n[i] - 1), 0.25 * R.v_dp);
+      R.run_var_sk[i] = std::max(slip_ss_sk[i] / (slip_n[i] - 1), 0.25 * R.v_sk);
+    }
+    base.var_dp.push_back(R.run_var_dp[i] / slip_n[i]), base.var_sink.push_back(R.run_var_sk[i] / slip_n[i]);
+  }
+  R.complete = base.slip.size() == slips.size();
+  return R;
+}
+
+}  // namespace
 
 int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
   if (jobs_override > 0) c.jobs = jobs_override;
@@ -548,58 +620,35 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
               << " variants, " << plan.variants.size() * slips.size() << " cases on " << farm->describe() << "; runs in "
               << plan.out_dir << "\n";
   }
-  const auto res = runPlan(plan, *farm);
+  // The baseline first: when it fits within noise no candidate can be warranted, so the
+  // candidates run only if it does not (or the plan asks for them anyway).
+  SweepPlan stage1 = plan;
+  stage1.variants.resize(base_vars.size());
+  std::vector<VariantResult> res = runPlan(stage1, *farm);
+  const bool run_cands = [&] {
+    if (c.candidates_if_fits) return true;
+    const BaselineRuns b = baselineOf(res, base_vars, slips, omega);
+    return !decide(meas, b.base, b.complete, slips, fit, held, {}, c.p_value, c.min_aic_gain).fits;
+  }();
+  if (run_cands)
+    res = runPlan(plan, *farm);  // the baseline's cases are finished and kept
+  else {
+    res.resize(plan.variants.size());
+    for (std::size_t v = base_vars.size(); v < res.size(); ++v) res[v].complete = true;  // not run on purpose
+    if (farm->root())
+      std::cerr << "interlock diagnose: the baseline fits within noise; the candidates are not run "
+                   "(candidates_if_fits: true runs them)\n";
+  }
   const bool all_done = std::all_of(res.begin(), res.end(), [](const VariantResult& v) { return v.complete; });
   const double runs_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  // The baseline prediction: the mean of its realisations; their pooled scatter is the
-  // simulation's own noise (a single realisation of any variant scatters by that much).
-  auto caseAt = [&](int var, double s) -> const CaseResult* {
-    for (const auto& k : res[var].cases)
-      if (near(k.slip, s) && near(k.omega_rad_s, omega)) return &k;
-    return nullptr;
-  };
-  double ss_dp = 0, ss_sk = 0, se2_dp = 0, se2_sk = 0;
-  int dof = 0, nse = 0;
-  Prediction base;
-  std::vector<double> slip_ss_dp, slip_ss_sk;  // per slip: sum of squares about the mean
-  std::vector<int> slip_n;
-  for (double s : slips) {
-    std::vector<const CaseResult*> ks;
-    for (int v : base_vars)
-      if (const auto* k = caseAt(v, s)) ks.push_back(k);
-    if (ks.empty()) continue;
-    double mdp = 0, msk = 0;
-    bool steady = true;
-    for (const auto* k : ks) {
-      mdp += k->summary.dp_N / ks.size(), msk += k->summary.sinkage_m / ks.size(), steady = steady && k->summary.steady;
-      se2_dp += k->summary.dp_se_N * k->summary.dp_se_N, se2_sk += k->summary.sinkage_se_m * k->summary.sinkage_se_m, ++nse;
-    }
-    double a = 0, b = 0;
-    for (const auto* k : ks) a += std::pow(k->summary.dp_N - mdp, 2), b += std::pow(k->summary.sinkage_m - msk, 2);
-    ss_dp += a, ss_sk += b, slip_ss_dp.push_back(a), slip_ss_sk.push_back(b), slip_n.push_back(static_cast<int>(ks.size()));
-    dof += static_cast<int>(ks.size()) - 1;
-    base.slip.push_back(s), base.dp_N.push_back(mdp), base.sink_m.push_back(msk), base.steady.push_back(steady);
-  }
-  // Realisation variance of one run: pooled between realisations, never below the mean
-  // within-run (batch-means) SE^2. With 3 or more realisations a slip gets its own (run-to-run
-  // scatter grows with slip: the wheel passes fewer grains), floored at a quarter of the pooled.
-  const double v_dp = std::max(dof > 0 ? ss_dp / dof : 0.0, nse ? se2_dp / nse : 0.0);
-  const double v_sk = std::max(dof > 0 ? ss_sk / dof : 0.0, nse ? se2_sk / nse : 0.0);
-  std::vector<double> run_var_dp(base.slip.size(), v_dp), run_var_sk(base.slip.size(), v_sk);
-  for (std::size_t i = 0; i < base.slip.size(); ++i) {
-    if (slip_n[i] >= 3) {
-      run_var_dp[i] = std::max(slip_ss_dp[i] / (slip_n[i] - 1), 0.25 * v_dp);
-      run_var_sk[i] = std::max(slip_ss_sk[i] / (slip_n[i] - 1), 0.25 * v_sk);
-    }
-    base.var_dp.push_back(run_var_dp[i] / slip_n[i]), base.var_sink.push_back(run_var_sk[i] / slip_n[i]);
-  }
-  auto runVar = [&](double s, bool dp) {
-    for (std::size_t i = 0; i < base.slip.size(); ++i)
-      if (near(base.slip[i], s)) return dp ? run_var_dp[i] : run_var_sk[i];
-    return dp ? v_dp : v_sk;
-  };
-  const bool base_complete = base.slip.size() == slips.size();
+  auto caseAt = [&](int var, double s) { return caseOf(res[var], s, omega); };
+  const BaselineRuns BR = baselineOf(res, base_vars, slips, omega);
+  const Prediction& base = BR.base;
+  const double v_dp = BR.v_dp, v_sk = BR.v_sk;
+  const int dof = BR.dof;
+  auto runVar = [&](double s, bool dp) { return BR.runVar(s, dp); };
+  const bool base_complete = BR.complete;
 
   auto predictionOf = [&](int var) {
     Prediction p;
@@ -617,6 +666,7 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
     CandidateInput ci;
     ci.name = cr.name, ci.parameters = cr.parameters;
     ci.incomplete_note = " (see error.txt in " + plan.out_dir + ")";
+    if (!run_cands) ci.not_run = "not run: the baseline fits within noise (candidates_if_fits: true runs it)";
     for (const auto& rv : cr.realisations) {
       // A level with several realisations: their mean, with the realisation variance / R.
       std::vector<Prediction> ps;

@@ -42,6 +42,8 @@
 ///     - name: rolling-resistance
 ///       levels: [{grain_contact: {rolling_friction: 0.1}}, {grain_contact: {rolling_friction: 0.3}}]
 ///       parameters: 1               # fitted parameters (default: 1 if several levels, else 0)
+///   candidates_if_fits: false       # true: run the candidates even when the baseline fits within
+///                                   # noise (by default they are then not run: none is warranted)
 ///   triaxial: {grains: 300, max_strain: 0.2, confining_kPa: 10}   # or false
 ///   p_value: 0.05
 ///   min_aic_gain: 4
@@ -72,6 +74,9 @@ struct DiagnoseConfig {
   int candidate_replicates = 1;       ///< realisations of each candidate level (as the baseline's)
   bool candidates_given = false;
   std::vector<DiagnoseCandidate> candidates;
+  /// The baseline runs first; when it fits within noise the verdict is "none" whatever the
+  /// candidates would give, so they are run only if this is set (to see their gains anyway).
+  bool candidates_if_fits = false;
   bool triaxial = true;
   int triaxial_grains = 300;
   double triaxial_max_strain = 0.2, triaxial_confining_Pa = 10e3;
@@ -116,6 +121,7 @@ struct CandidateInput {
   std::vector<Prediction> levels;
   std::vector<char> complete;
   std::string incomplete_note;  ///< appended to "its runs did not finish"
+  std::string not_run;          ///< non-empty: the candidate was deliberately not run, and why
 };
 struct CandidateScore {
   int best_level = -1;

@@ -630,9 +630,13 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
     const BaselineRuns b = baselineOf(res, base_vars, slips, omega);
     return !decide(meas, b.base, b.complete, slips, fit, held, {}, c.p_value, c.min_aic_gain).fits;
   }();
-  if (run_cands)
-    res = runPlan(plan, *farm);  // the baseline's cases are finished and kept
-  else {
+  if (run_cands) {
+    // The baseline's cases are finished and kept; their results (and which of them ran now) are
+    // the first stage's.
+    std::vector<VariantResult> all = runPlan(plan, *farm);
+    std::copy(res.begin(), res.end(), all.begin());
+    res = std::move(all);
+  } else {
     res.resize(plan.variants.size());
     for (std::size_t v = base_vars.size(); v < res.size(); ++v) res[v].complete = true;  // not run on purpose
     if (farm->root())

@@ -22,6 +22,7 @@ output: {dir: truth}
 file(WRITE ${WORK}/plan.yaml "replicates: 2
 replicate_by: start-x
 candidate_replicates: 2
+candidates_if_fits: true   # the candidates' mechanics are checked whatever the verdict
 triaxial: false
 candidates:
   - {name: rolling-resistance, levels: [{grain_contact: {rolling_friction: 0.3}}]}

@@ -17,6 +17,7 @@
 # cohesion -> cohesion, none -> none. The angular-grains case needs polyhedral truths and
 # candidates (~25 core-min more at 90-180 s per polyhedral case) and is not in this design yet.
 # -DCMD=interlock -DWORK=folder
+include(${CMAKE_CURRENT_LIST_DIR}/diagnose_common.cmake)
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 configure_file(${CMAKE_CURRENT_LIST_DIR}/configs/wheel_tiny.yaml ${WORK}/wheel.yaml COPYONLY)  # the shared tiny case
@@ -61,21 +62,10 @@ set(seed 1)
 set(misses "")
 foreach(v rolling cohesion none)
   math(EXPR seed "${seed} + 1")
-  execute_process(COMMAND ${CMD} synth-data ${WORK}/truth --variant ${v}-a --variant ${v}-b --variant ${v}-c
-    --dp-sd-N 0.5 --sinkage-sd-mm 0.3 --seed ${seed} --source "hidden-effect study" --out ${WORK}/${v}.csv
-    RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "synth-data ${v} failed (${rc}): ${o} ${e}")
-  endif()
-  execute_process(COMMAND ${CMD} diagnose ${WORK}/${v}.csv --baseline ${WORK}/wheel.yaml --plan ${WORK}/plan.yaml
-    --out ${WORK}/diag-${v} --jobs 2 RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "diagnose ${v} failed (${rc}): ${o} ${e}")
-  endif()
-  file(READ ${WORK}/diag-${v}/diagnosis.json J)
-  string(JSON cause GET "${J}" cause)
-  string(JSON verdict GET "${J}" verdict)
-  message(STATUS "hidden ${v}: ${verdict}; report ${WORK}/diag-${v}/diagnosis.md")
+  synth_and_diagnose(${CMD} ${WORK} ${v} ${seed} --variant ${v}-a --variant ${v}-b --variant ${v}-c
+    --dp-sd-N 0.5 --sinkage-sd-mm 0.3 --source "hidden-effect study")
+  set(cause "${DIAG_CAUSE}")
+  message(STATUS "hidden ${v}: ${DIAG_VERDICT}; report ${WORK}/diag-${v}/diagnosis.md")
   if(v STREQUAL rolling)
     set(want rolling-resistance)
   else()

@@ -22,6 +22,7 @@
 #include "shapes/binio.hpp"
 #include "studies/bed_study.hpp"
 #include "studies/config/yaml_check.hpp"
+#include "studies/json_file.hpp"
 #include "studies/table.hpp"
 
 namespace interlock::studies {
@@ -120,14 +121,7 @@ double SeededGauss::operator()() {
 
 VariantResult readVariant(const std::string& dir, const std::string& variant) {
   const std::string p = dir + "/sweep.json";
-  std::ifstream f(p);
-  if (!f) throw std::runtime_error(p + ": cannot open (give the output folder of a finished interlock sweep)");
-  json j;
-  try {
-    f >> j;
-  } catch (const json::exception& e) {
-    throw std::runtime_error(p + ": not valid JSON (" + std::string(e.what()) + ")");
-  }
+  const json j = readJsonFile(p, "cannot open (give the output folder of a finished interlock sweep)");
   std::string names;
   for (const auto& v : j.at("variants")) {
     names += (names.empty() ? "" : ", ") + v.at("name").get<std::string>();

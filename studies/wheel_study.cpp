@@ -13,6 +13,7 @@
 #include "bed/bedfile.hpp"
 #include "bed/picture.hpp"
 #include "studies/bed_study.hpp"
+#include "studies/json_file.hpp"
 #include "studies/table.hpp"
 
 namespace interlock::studies {
@@ -37,14 +38,7 @@ std::string caseFolder(double slip, double omega) {
 
 CaseResult readCaseSummary(const std::string& dir) {
   const std::string p = dir + "/summary.json";
-  std::ifstream f(p);
-  if (!f) throw std::runtime_error(p + ": cannot open the case summary");
-  json j;
-  try {
-    f >> j;
-  } catch (const json::exception& e) {
-    throw std::runtime_error(p + ": not valid JSON (" + std::string(e.what()) + "); delete the case folder to rerun it");
-  }
+  const json j = readJsonFile(p, "cannot open the case summary", "; delete the case folder to rerun it");
   CaseResult r;
   auto& S = r.summary;
   try {

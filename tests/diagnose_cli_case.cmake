@@ -9,6 +9,7 @@
 #  - the second diagnosis, sharing the runs folder, runs no case again;
 #  - bad input (measured data, plan) is named with the file and the field, exit != 0.
 # -DCMD=interlock -DWORK=folder
+include(${CMAKE_CURRENT_LIST_DIR}/../studies/diagnose_common.cmake)
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 configure_file(${CMAKE_CURRENT_LIST_DIR}/../studies/configs/wheel_tiny.yaml ${WORK}/wheel.yaml COPYONLY)  # the shared tiny case
@@ -39,22 +40,13 @@ file(COPY ${WORK}/truth/beds DESTINATION ${WORK}/runs)
 set(seed 1)
 foreach(v rolling none)
   math(EXPR seed "${seed} + 1")
-  execute_process(COMMAND ${CMD} synth-data ${WORK}/truth --variant ${v} --dp-sd-N 1.0 --sinkage-sd-mm 0.5 --seed ${seed}
-    --source "diagnose test" --out ${WORK}/${v}.csv RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "synth-data ${v} failed (${rc}): ${o} ${e}")
-  endif()
-  execute_process(COMMAND ${CMD} diagnose ${WORK}/${v}.csv --baseline ${WORK}/wheel.yaml --plan ${WORK}/plan.yaml
-    --out ${WORK}/diag-${v} --jobs 2 RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "diagnose ${v} failed (${rc}): ${o} ${e}")
-  endif()
+  synth_and_diagnose(${CMD} ${WORK} ${v} ${seed} --variant ${v} --dp-sd-N 1.0 --sinkage-sd-mm 0.5 --source "diagnose test")
   foreach(f diagnosis.json diagnosis.md diagnosis.png)
     if(NOT EXISTS ${WORK}/diag-${v}/${f})
       message(FATAL_ERROR "diagnose ${v}: missing ${f}")
     endif()
   endforeach()
-  file(READ ${WORK}/diag-${v}/diagnosis.json J)
+  set(J "${DIAG_JSON}")
   foreach(path "baseline;rmse_dp_N" "baseline;rmse_sinkage_m" "baseline;by_regime;low;rmse_dp_N"
           "baseline;by_regime;high;rmse_sinkage_m" "candidates;0;name" "candidates;0;rmse_dp_N" "candidates;0;gain"
           "candidates;2;rmse_sinkage_m" "cause" "evidence;0;finding" "cost;cases_run_now")
@@ -63,10 +55,8 @@ foreach(v rolling none)
       message(FATAL_ERROR "diagnose ${v}: diagnosis.json lacks ${path}: ${err}")
     endif()
   endforeach()
-  string(JSON cause GET "${J}" cause)
-  string(JSON verdict GET "${J}" verdict)
   string(JSON fresh GET "${J}" cost cases_run_now)
-  message(STATUS "data with ${v}: ${verdict} (${fresh} cases run)")
+  message(STATUS "data with ${v}: ${DIAG_VERDICT} (${fresh} cases run)")
   # Candidate realisations: the wheel started where the baseline's second realisation starts.
   if(NOT EXISTS ${WORK}/runs/refit-r2/slip_+0.700_w10.00/summary.json)
     message(FATAL_ERROR "diagnose ${v}: the second realisation of the refit candidate was not run")

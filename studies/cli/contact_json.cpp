@@ -7,6 +7,8 @@
 #include <optional>
 #include <stdexcept>
 
+#include "studies/json_file.hpp"
+
 namespace interlock::cli {
 
 namespace {
@@ -89,14 +91,7 @@ Placed readBody(const json& j, const std::string& where) {
 }  // namespace
 
 std::string runContactJson(const std::string& path, Backend backend, bool generic) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the pair file");
-  json doc;
-  try {
-    in >> doc;
-  } catch (const json::exception& e) {
-    throw std::runtime_error(path + ": not valid JSON (" + std::string(e.what()) + ")");
-  }
+  json doc = studies::readJsonFile(path, "cannot open the pair file");
   if (!doc.is_object() || !doc.contains("pairs") || !doc["pairs"].is_array())
     throw std::runtime_error(path + ": expected {\"pairs\": [{\"a\": {...}, \"b\": {...}}, ...]}");
   json results = json::array();

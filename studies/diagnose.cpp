@@ -638,12 +638,14 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
     res = std::move(all);
   } else {
     res.resize(plan.variants.size());
-    for (std::size_t v = base_vars.size(); v < res.size(); ++v) res[v].complete = true;  // not run on purpose
+    for (std::size_t v = base_vars.size(); v < res.size(); ++v) res[v].complete = false;  // no cases: not scored
     if (farm->root())
       std::cerr << "interlock diagnose: the baseline fits within noise; the candidates are not run "
                    "(candidates_if_fits: true runs them)\n";
   }
-  const bool all_done = std::all_of(res.begin(), res.end(), [](const VariantResult& v) { return v.complete; });
+  // Every run that was asked for finished (candidates not run on purpose are not missing).
+  const bool all_done = std::all_of(res.begin(), res.begin() + (run_cands ? res.size() : base_vars.size()),
+                                    [](const VariantResult& v) { return v.complete; });
   const double runs_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   auto caseAt = [&](int var, double s) { return caseOf(res[var], s, omega); };

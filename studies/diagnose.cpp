@@ -237,6 +237,12 @@ std::vector<DiagnoseCandidate> defaultCandidates(const WheelRunConfig& b) {
     YAML::Node s;
     s["bed"]["grain"]["distribution"] = "uniform";
     s["bed"]["grain"]["spread"] = num(2.0);
+    // The largest class must fit a layer twice (BedSpec::validate): fewer, thicker layers if not.
+    bed::SizeDistribution wide = b.bed_spec.grain.size;
+    wide.kind = "uniform", wide.spread = 2.0;
+    const double d_max = wide.classDiameters().back();
+    const int layers = std::max(1, std::min(b.bed_spec.layers, static_cast<int>(std::floor(b.bed_spec.depth_m / (2 * d_max)))));
+    if (layers != b.bed_spec.layers) s["bed"]["bed"]["layers"] = layers;
     out.push_back({"size-distribution", {s}, 0});
   }
   {

@@ -10,7 +10,7 @@ candidates:
   - name: polyhedral-grains
     set: {bed: {grain: {shape: polyhedron}}, rig: {dt_scale: 0.5}}
   - name: size-distribution
-    set: {bed: {grain: {distribution: uniform, spread: 2}}}
+    set: {bed: {grain: {distribution: uniform, spread: 2}, bed: {layers: 1}}}  # d_max 18.9 mm: two per 60 mm layer
   - name: rolling-resistance
     levels: [{grain_contact: {rolling_friction: 0.2}}]
     parameters: 1          # one level tried, but its value is a modelling choice

@@ -89,6 +89,25 @@ TEST(DiagnoseCandidates, DefaultsFollowTheBaseline) {
   EXPECT_EQ(std::string(e.c_str()).find("999"), std::string::npos) << e.c_str();
 }
 
+// The broader size distribution keeps every layer at least two of its largest grains thick
+// (BedSpec::validate): the quick bed's two 30 mm layers become one for d_max ~ 19 mm.
+TEST(DiagnoseCandidates, BroaderSizesStillFitTheirLayers) {
+  WheelRunConfig tri = presetWheel("quick");
+  tri.bed_spec.grain.kind = interlock::bed::GrainKind::TriSphere;
+  const auto a = defaultCandidates(tri);
+  ASSERT_GE(a.size(), 2u);
+  ASSERT_EQ(a[1].name, "size-distribution");
+  const YAML::Node& set = a[1].levels.at(0);
+  interlock::bed::BedSpec spec = tri.bed_spec;
+  spec.grain.size.kind = set["bed"]["grain"]["distribution"].as<std::string>();
+  spec.grain.size.spread = set["bed"]["grain"]["spread"].as<double>();
+  EXPECT_THROW(spec.validate("quick, two layers"), std::invalid_argument);  // why the override exists
+  ASSERT_TRUE(set["bed"]["bed"]["layers"]);
+  spec.layers = set["bed"]["bed"]["layers"].as<int>();
+  EXPECT_LT(spec.layers, tri.bed_spec.layers);
+  EXPECT_NO_THROW(spec.validate("quick, broader sizes"));
+}
+
 // Plan files: errors name the file and the field.
 TEST(DiagnosePlan, BadPlansAreNamedWithTheField) {
   const fs::path d = fs::temp_directory_path() / "interlock_diagnose_test";

@@ -624,7 +624,7 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
     std::cerr << "), baseline x " << reps << " realisations + " << cands.size() << " candidates x "
               << c.candidate_replicates << " = " << plan.variants.size()
               << " variants, " << plan.variants.size() * slips.size() << " cases on " << farm->describe() << "; runs in "
-              << plan.out_dir << "\n";
+              << plan.out_dir << (c.candidates_if_fits ? "" : " (the candidates only if the baseline does not fit)") << "\n";
   }
   // The baseline first: when it fits within noise no candidate can be warranted, so the
   // candidates run only if it does not (or the plan asks for them anyway).

@@ -18,9 +18,11 @@
 ///     of the baseline material (strain at peak, peak against residual friction angle).
 ///  3. Candidate extensions, each a list of config overrides ("levels") over the baseline:
 ///     polyhedral-grains, size-distribution, rolling-resistance, cohesion, refit (friction and/or
-///     packing). Defaults are derived from the baseline; a plan file may replace them. A
-///     candidate's level is chosen on the fit slips; it is then scored on the held-back slips as
-///     well as the fitted ones.
+///     packing). Defaults are derived from the baseline (size-distribution: uniform, d_max/d_min
+///     2, in fewer layers if a layer would be under two of its largest grains); a plan file may
+///     replace them. A candidate's level is chosen on the fit slips; it is then scored on the
+///     held-back slips as well as the fitted ones. They run after the baseline, and only if it
+///     does not fit within noise (unless candidates_if_fits).
 ///  4. The cause: none when the baseline fits within noise (p > p_value). Otherwise the candidate
 ///     with the largest AIC gain (baseline chi2 minus the candidate's chi2 over all slips + 2 x
 ///     its fitted parameters) among those that are warranted: AIC gain >= min_aic_gain, a gain

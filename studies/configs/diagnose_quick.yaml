@@ -4,7 +4,10 @@
 # studies/diagnose.hpp with short ladders (each case is 4-5 min on one core, a polyhedral one
 # ~20 min): the runs folder is shared by both examples, so every case runs once.
 replicates: 2
-replicate_by: start-x    # realisations: the wheel started 0 and 1 grain size on (one bed)
+replicate_by: bed-seed   # realisations on beds of seeds 1 and 2. By start-x (the wheel 0 and 1
+                         # grain size on, one bed) the no-effect data came out "systematic"
+                         # (chi2 34.8 on 6): neighbouring starts miss the ~3 mm sinkage scatter
+                         # from patch to patch of this coarse bed.
 candidate_replicates: 2  # each candidate level as many times (single runs misnamed the tiny study's data)
 candidates:
   - name: polyhedral-grains

@@ -631,11 +631,10 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
   SweepPlan stage1 = plan;
   stage1.variants.resize(base_vars.size());
   std::vector<VariantResult> res = runPlan(stage1, *farm);
-  const bool run_cands = [&] {
-    if (c.candidates_if_fits) return true;
-    const BaselineRuns b = baselineOf(res, base_vars, slips, omega);
-    return !decide(meas, b.base, b.complete, slips, fit, held, {}, c.p_value, c.min_aic_gain).fits;
-  }();
+  // The baseline's results are final after this stage (the second keeps them): summarised once.
+  const BaselineRuns BR = baselineOf(res, base_vars, slips, omega);
+  const bool run_cands =
+      c.candidates_if_fits || !decide(meas, BR.base, BR.complete, slips, fit, held, {}, c.p_value, c.min_aic_gain).fits;
   if (run_cands) {
     // The baseline's cases are finished and kept; their results (and which of them ran now) are
     // the first stage's.
@@ -655,7 +654,6 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
   const double runs_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   auto caseAt = [&](int var, double s) { return caseOf(res[var], s, omega); };
-  const BaselineRuns BR = baselineOf(res, base_vars, slips, omega);
   const Prediction& base = BR.base;
   const double v_dp = BR.v_dp, v_sk = BR.v_sk;
   const int dof = BR.dof;

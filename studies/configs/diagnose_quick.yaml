@@ -2,7 +2,7 @@
 # tri-sphere wheel sweep (wheel_quick.yaml) as the baseline, measured slips 0, 0.3, 0.7 (one per
 # mobility regime), fitted at 0 and 0.3, 0.7 held back. The five candidate extensions of
 # studies/diagnose.hpp with short ladders (each case is 4-5 min on one core, a polyhedral one
-# ~20 min): the runs folder is shared by both examples, so every case runs once.
+# ~15 min): the runs folder is shared by both examples, so every case runs once.
 replicates: 2
 replicate_by: bed-seed   # realisations on beds of seeds 1 and 2. By start-x (the wheel 0 and 1
                          # grain size on, one bed) the no-effect data came out "systematic"
@@ -11,7 +11,9 @@ replicate_by: bed-seed   # realisations on beds of seeds 1 and 2. By start-x (th
 candidate_replicates: 2  # each candidate level as many times (single runs misnamed the tiny study's data)
 candidates:
   - name: polyhedral-grains
-    set: {bed: {grain: {shape: polyhedron}}, rig: {dt_scale: 0.5}}
+    set: {bed: {grain: {shape: polyhedron}}}   # at the bed's step, as every other case: the
+                                               # full-step failure of the shape comparison was an
+                                               # EPA error, since fixed (README, Shape comparison)
   - name: size-distribution
     set: {bed: {grain: {distribution: uniform, spread: 2}, bed: {layers: 1}}}  # d_max 18.9 mm: two per 60 mm layer
   - name: rolling-resistance

@@ -808,6 +808,7 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
     std::sort(order.begin(), order.end(), [&](int a, int b) { return scores[a].aic_gain > scores[b].aic_gain; });
     std::string t = "candidates by AIC gain:";
     for (int k : order) t += " " + cands[k].name + " " + fmt("%+.1f", scores[k].aic_gain) + ";";
+    if (order.empty()) t += " none scored (not run, or a run failed: see the candidates table)";
     if (order.size() >= 2 && cause >= 0 && order[0] == cause &&
         scores[order[0]].aic_gain - scores[order[1]].aic_gain < 2)
       t += " the runner-up " + cands[order[1]].name + " is within 2 of the cause: the data barely tell them apart";

@@ -50,6 +50,9 @@ CaseResult readCaseSummary(const std::string& dir) {
     S.steady = j.at("steady"), S.steady_note = j.value("steady_note", "");
     S.sinkage_rate_m_s = j.value("sinkage_rate_m_s", 0.0), S.dp_rate_N_s = j.value("dp_rate_N_s", 0.0);
     S.travel_m = j.value("travel_m", 0.0), S.samples = j.value("samples", 0);
+    S.bounce_period_s = j.value("bounce_period_s", 0.0);
+    S.tau_dp_s = j.value("tau_dp_s", 0.0), S.tau_sinkage_s = j.value("tau_sinkage_s", 0.0);
+    S.n_eff_dp = j.value("n_eff_dp", 0.0), S.n_eff_sinkage = j.value("n_eff_sinkage", 0.0);
     r.wall_s = j.at("wall_s"), r.steps = j.at("steps"), r.grains = j.at("grains"), r.peak_rss_mb = j.at("peak_rss_mb");
   } catch (const json::exception& e) {
     throw std::runtime_error(p + ": a field is missing or mistyped (" + std::string(e.what()) +
@@ -110,6 +113,11 @@ std::string caseJson(const CaseResult& r, const WheelRunConfig& c) {
               {"sinkage_rate_m_s", S.sinkage_rate_m_s},
               {"dp_rate_N_s", S.dp_rate_N_s},
               {"window_s", {S.window_t0_s, S.window_t1_s}},
+              {"bounce_period_s", S.bounce_period_s},
+              {"tau_dp_s", S.tau_dp_s},
+              {"tau_sinkage_s", S.tau_sinkage_s},
+              {"n_eff_dp", S.n_eff_dp},
+              {"n_eff_sinkage", S.n_eff_sinkage},
               {"travel_m", S.travel_m},
               {"samples", S.samples},
               {"grains", r.grains},

@@ -14,7 +14,7 @@ interlock_test(test_contact unit unit/contact/test_pair_table.cpp unit/contact/t
                unit/contact/test_mesh.cpp unit/contact/test_laws.cpp)
 interlock_test(test_bed unit unit/bed/test_bed.cpp)
 interlock_test(test_triaxial unit unit/bed/test_triaxial.cpp)
-interlock_test(test_wheel unit unit/wheel/test_wong_reece.cpp unit/wheel/test_rig.cpp)
+interlock_test(test_wheel unit unit/wheel/test_wong_reece.cpp unit/wheel/test_rig.cpp unit/wheel/test_series_stats.cpp)
 target_compile_definitions(test_wheel PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 interlock_test(test_studies unit unit/studies/test_measured.cpp unit/studies/test_diagnose.cpp)
 interlock_test(test_narrowphase_validation validation validation/test_narrowphase_scorecard.cpp)

@@ -3,11 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
 
 #include "bed/bedfile.hpp"
+#include "wheel/series_stats.hpp"
 
 namespace interlock::wheel {
 
@@ -23,7 +25,8 @@ void RigParams::validate(const std::string& where) const {
   need(output_interval_s > 0, "output_interval_s must be > 0");
   need(vertical_damping_Ns_m >= 0 && damping_window_s > 0, "vertical_damping_Ns_m must be >= 0 and damping_window_s > 0");
   need(steady_fraction > 0 && steady_fraction <= 1, "steady_fraction must be in (0, 1]");
-  need(batches >= 3 && batches <= 100, "batches must be in [3, 100]");
+  need(fz_tolerance > 0 && fz_tolerance < 1, "fz_tolerance must be in (0, 1)");
+  need(min_independent_samples >= 2, "min_independent_samples must be >= 2");
   need(margin_m > 0 && start_x_m >= 0, "margin_m must be > 0 and start_x_m >= 0");
   need(dt_scale > 0.05 && dt_scale <= 1, "dt_scale must be in (0.05, 1]");
   wheel_material.validate(where + ": wheel material");
@@ -134,7 +137,8 @@ void Rig::stepOnce() {
   ++steps_;
   const double h = w_->dt();
   const WallLoad& F = w_->meshLoad(mesh_);
-  const double m = p_.load_N / 9.81;
+  // The mass that carries the load under the world's own gravity (the bed was settled in it).
+  const double m = p_.load_N / std::abs(w_->config().gravity.z());
   vz_ += h * (F.force.z() - loadAt(w_->time() - t0_) - p_.vertical_damping_Ns_m * (vz_ - vz_mean_)) / m;
   vz_mean_ += std::min(1.0, h / p_.damping_window_s) * (vz_ - vz_mean_);
   acc_dp_ += F.force.x();
@@ -176,34 +180,6 @@ bool Rig::advance(long steps) {
 
 double Rig::progress() const { return std::clamp((w_->time() - t0_) / t_end_, 0.0, 1.0); }
 
-Trend batchTrend(const std::vector<double>& x, const std::vector<double>& y, int nb) {
-  const int n = static_cast<int>(y.size());
-  nb = std::min(nb, n);
-  std::vector<double> xb, yb;
-  for (int b = 0; b < nb; ++b) {
-    const int i0 = b * n / nb, i1 = (b + 1) * n / nb;
-    double sx = 0, sy = 0;
-    for (int i = i0; i < i1; ++i) sx += x[i], sy += y[i];
-    xb.push_back(sx / (i1 - i0)), yb.push_back(sy / (i1 - i0));
-  }
-  Trend t{0, 0, 0, 0};
-  if (nb == 0) return t;
-  double mx = 0, my = 0;
-  for (int b = 0; b < nb; ++b) mx += xb[b], my += yb[b];
-  mx /= nb, my /= nb;
-  double syy = 0, sxx = 0, sxy = 0;
-  for (int b = 0; b < nb; ++b) syy += (yb[b] - my) * (yb[b] - my), sxx += (xb[b] - mx) * (xb[b] - mx), sxy += (xb[b] - mx) * (yb[b] - my);
-  t.mean = my;
-  t.se = nb > 1 ? std::sqrt(syy / (nb - 1) / nb) : 0;
-  if (nb > 2 && sxx > 0) {
-    t.slope = sxy / sxx;
-    const double sse = std::max(0.0, syy - t.slope * sxy);
-    const double se_slope = std::sqrt(sse / (nb - 2) / sxx);
-    t.slope_t = se_slope > 0 ? t.slope / se_slope : (t.slope != 0 ? std::numeric_limits<double>::infinity() : 0);
-  }
-  return t;
-}
-
 Summary Rig::summary() const {
   Summary S;
   S.slip = p_.slip;
@@ -218,38 +194,79 @@ Summary Rig::summary() const {
   }
   const double t1 = drive.back()->t_s, tstart = drive.front()->t_s;
   const double ta = t1 - p_.steady_fraction * (t1 - tstart);
-  std::vector<double> t, dp, sk, tq, fz, x, ang;
+  std::vector<const Sample*> win;
   for (const Sample* s : drive)
-    if (s->t_s >= ta) {
-      t.push_back(s->t_s), dp.push_back(s->dp_N), sk.push_back(s->sinkage_m), tq.push_back(s->torque_Nm);
-      fz.push_back(s->fz_N), x.push_back(s->x_m), ang.push_back(s->angle_rad);
+    if (s->t_s >= ta) win.push_back(s);
+  // Whole bounce periods: the wheel bounces on the bed under its load (Fz oscillates about it);
+  // a window that cuts a bounce biases Fz and, through it, sinkage. Trim the window's start so
+  // that it spans a whole number (>= 2) of the periods Fz shows.
+  {
+    std::vector<double> fz0;
+    for (const Sample* s : win) fz0.push_back(s->fz_N);
+    const double P = dominantPeriod(fz0);
+    if (P > 0) {
+      S.bounce_period_s = P * p_.output_interval_s;
+      const double periods = std::floor(win.size() / P);
+      if (periods >= 2) {
+        const auto keep = static_cast<std::size_t>(std::lround(periods * P));
+        win.erase(win.begin(), win.end() - std::min(keep, win.size()));
+      }
     }
+  }
+  std::vector<double> t, dp, sk, tq, fz, x, ang;
+  for (const Sample* s : win) {
+    t.push_back(s->t_s), dp.push_back(s->dp_N), sk.push_back(s->sinkage_m), tq.push_back(s->torque_Nm);
+    fz.push_back(s->fz_N), x.push_back(s->x_m), ang.push_back(s->angle_rad);
+  }
   S.samples = static_cast<int>(t.size());
   S.window_t0_s = t.front(), S.window_t1_s = t.back();
-  const Trend Tdp = batchTrend(t, dp, p_.batches), Tsk = batchTrend(t, sk, p_.batches);
-  const Trend Ttq = batchTrend(t, tq, p_.batches), Tfz = batchTrend(t, fz, p_.batches);
-  S.dp_N = Tdp.mean, S.dp_se_N = Tdp.se, S.sinkage_m = Tsk.mean, S.sinkage_se_m = Tsk.se;
-  S.torque_Nm = Ttq.mean, S.torque_se_Nm = Ttq.se, S.fz_N = Tfz.mean, S.fz_se_N = Tfz.se;
+  const SeriesStats Mdp = seriesStats(dp), Msk = seriesStats(sk), Mtq = seriesStats(tq), Mfz = seriesStats(fz);
+  S.dp_N = Mdp.mean, S.dp_se_N = Mdp.se, S.sinkage_m = Msk.mean, S.sinkage_se_m = Msk.se;
+  S.torque_Nm = Mtq.mean, S.torque_se_Nm = Mtq.se, S.fz_N = Mfz.mean, S.fz_se_N = Mfz.se;
+  S.tau_dp_s = Mdp.tau * p_.output_interval_s, S.tau_sinkage_s = Msk.tau * p_.output_interval_s;
+  S.n_eff_dp = Mdp.n_eff, S.n_eff_sinkage = Msk.n_eff;
+  const SeriesTrend Tdp = seriesTrend(t, dp), Tsk = seriesTrend(t, sk);
   S.sinkage_rate_m_s = Tsk.slope, S.dp_rate_N_s = Tdp.slope;
   // Kinematics from the wheel's actual motion: travel and unwrapped rotation over the window.
   double rot = 0;
   for (size_t k = 1; k < ang.size(); ++k) rot += std::remainder(ang[k] - ang[k - 1], 2 * M_PI);
   const double dtw = t.back() - t.front();
-  S.v_m_s = (x.back() - x.front()) / dtw;
-  S.slip_measured = slipFrom(S.v_m_s, rot / dtw, p_.geometry.radius_m);
+  S.v_m_s = dtw > 0 ? (x.back() - x.front()) / dtw : 0;
+  S.slip_measured = dtw > 0 ? slipFrom(S.v_m_s, rot / dtw, p_.geometry.radius_m) : 0;
   S.travel_m = drive.back()->x_m - samples_.front().x_m;
-  // Steady: no significant trend (batch-means regression |t| > 3) that is also large.
+  // Steady: no trend that is both significant (|t| > 3 with the autocorrelation-aware slope
+  // error) and material; Fz averaging the load; enough independent samples for a standard error.
   const double span = dtw;
-  const bool sk_trend = std::abs(Tsk.slope_t) > 3 &&
+  const bool sk_trend = std::abs(Tsk.t) > 3 &&
                         std::abs(Tsk.slope * span) > std::max(0.1 * p_.grain_size_m, 0.1 * std::abs(S.sinkage_m));
-  const bool dp_trend = std::abs(Tdp.slope_t) > 3 &&
+  const bool dp_trend = std::abs(Tdp.t) > 3 &&
                         std::abs(Tdp.slope * span) > std::max(0.05 * p_.load_N, 0.2 * std::abs(S.dp_N));
-  S.steady = !sk_trend && !dp_trend;
-  if (sk_trend)
-    S.steady_note = "sinkage keeps changing: " + std::to_string(Tsk.slope * 1e3) + " mm/s over the window";
-  if (dp_trend)
-    S.steady_note += std::string(S.steady_note.empty() ? "" : "; ") + "drawbar pull keeps changing: " +
-                     std::to_string(Tdp.slope) + " N/s";
+  const bool fz_off = std::abs(S.fz_N - p_.load_N) > p_.fz_tolerance * p_.load_N;
+  const bool few = std::min(S.n_eff_dp, S.n_eff_sinkage) < p_.min_independent_samples;
+  S.steady = !sk_trend && !dp_trend && !fz_off && !few;
+  auto note = [&](const char* m) { S.steady_note += std::string(S.steady_note.empty() ? "" : "; ") + m; };
+  char b[240];
+  if (sk_trend) {
+    std::snprintf(b, sizeof b, "sinkage keeps changing: %.1f mm/s over the window", Tsk.slope * 1e3);
+    note(b);
+  }
+  if (dp_trend) {
+    std::snprintf(b, sizeof b, "drawbar pull keeps changing: %.1f N/s", Tdp.slope);
+    note(b);
+  }
+  if (fz_off) {
+    std::snprintf(b, sizeof b,
+                  "Fz averages %.1f N, %+.1f %% off the %.1f N load (tolerance %.0f %%): the vertical motion has not settled",
+                  S.fz_N, 100 * (S.fz_N - p_.load_N) / p_.load_N, p_.load_N, 100 * p_.fz_tolerance);
+    note(b);
+  }
+  if (few) {
+    std::snprintf(b, sizeof b,
+                  "the window holds %.1f independent samples of DP and %.1f of sinkage (< %.0f; tau %.0f and %.0f ms): "
+                  "drive longer",
+                  S.n_eff_dp, S.n_eff_sinkage, p_.min_independent_samples, 1e3 * S.tau_dp_s, 1e3 * S.tau_sinkage_s);
+    note(b);
+  }
   return S;
 }
 

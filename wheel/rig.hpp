@@ -69,9 +69,16 @@ struct RigParams {
   /// 35 mm/s, seen at i = 0.9); acting on v_z less its running mean it carries none of it.
   double vertical_damping_Ns_m = 1000;
   double damping_window_s = 0.05;          ///< running-mean time constant (> the bounce period)
-  double steady_fraction = 0.5;            ///< average over this last fraction of the drive
+  /// Average over this last fraction of the drive, trimmed at its start to a whole number of
+  /// bounce periods (when the vertical force shows one) so that a cut bounce does not bias it.
+  double steady_fraction = 0.5;
   double dt_scale = 1.0;                   ///< time step = dt_scale x the bed's (convergence checks)
-  int batches = 8;                         ///< batch means for the standard errors
+  /// A steady point's mean vertical force is within this fraction of the load (a wheel still
+  /// accelerating vertically on average has not reached its steady state).
+  double fz_tolerance = 0.03;
+  /// A steady point's window holds at least this many independent samples (n / tau) of DP and
+  /// of sinkage: fewer cannot give a standard error worth the name.
+  double min_independent_samples = 4;
   double grain_size_m = 0.01;              ///< for the sinkage band and trend tolerance
   void validate(const std::string& where) const;
   /// Carriage speed for the set slip [m/s].
@@ -90,10 +97,15 @@ struct Sample {
   bool driving;                  ///< at full omega and v
 };
 
+/// Means over the steady window with standard errors from the integrated autocorrelation time
+/// (wheel/series_stats.hpp), not from batches of a fixed count.
 struct Summary {
   double slip = 0, slip_measured = 0, omega_rad_s = 0, v_m_s = 0, load_N = 0;
   double dp_N = 0, dp_se_N = 0, sinkage_m = 0, sinkage_se_m = 0, torque_Nm = 0, torque_se_Nm = 0;
   double fz_N = 0, fz_se_N = 0;
+  double bounce_period_s = 0;                  ///< of Fz over the window (0: none detected)
+  double tau_dp_s = 0, tau_sinkage_s = 0;      ///< integrated autocorrelation times
+  double n_eff_dp = 0, n_eff_sinkage = 0;      ///< independent samples in the window
   double sinkage_rate_m_s = 0, dp_rate_N_s = 0;
   bool steady = false;
   std::string steady_note;
@@ -140,11 +152,5 @@ class Rig {
   bool done_ = false;
   std::vector<Sample> samples_;
 };
-
-/// Batch-means statistics of a series: mean, standard error, slope per unit x and its t value.
-struct Trend {
-  double mean, se, slope, slope_t;
-};
-Trend batchTrend(const std::vector<double>& x, const std::vector<double>& y, int batches);
 
 }  // namespace interlock::wheel

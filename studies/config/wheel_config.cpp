@@ -101,7 +101,10 @@ WheelRunConfig loadWheelConfig(const Reader& r, const std::string& path) {
     const Reader g = r.child("rig");
     g.onlyKeys({"slips", "omegas_rad_s", "load_N", "ramp_time_s", "spinup_time_s", "drive_time_s", "margin_m",
                 "start_x_m", "output_interval_s", "vertical_damping_Ns_m", "damping_window_s", "steady_fraction", "batches",
-                "dt_scale"});
+                "dt_scale", "fz_tolerance", "min_independent_samples"});
+    if (g.has("batches"))
+      g.fail("batches", "is no longer used: standard errors now come from the integrated autocorrelation time of the "
+                        "samples (wheel/series_stats.hpp), not from a fixed count of batches; delete the line");
     if (g.has("slips")) c.slips = g.numbers("slips", -0.999, 1, "(slip; braking < 0)");
     if (g.has("omegas_rad_s")) c.omegas = g.numbers("omegas_rad_s", 1e-3, 100, "rad/s");
     auto& p = c.rig;
@@ -115,7 +118,9 @@ WheelRunConfig loadWheelConfig(const Reader& r, const std::string& path) {
     p.vertical_damping_Ns_m = g.number("vertical_damping_Ns_m", 0, 1e6, "N s/m", p.vertical_damping_Ns_m);
     p.damping_window_s = g.number("damping_window_s", 1e-4, 10, "s", p.damping_window_s);
     p.steady_fraction = g.number("steady_fraction", 0.05, 1, "(fraction of the drive)", p.steady_fraction);
-    p.batches = static_cast<int>(g.number("batches", 3, 100, "(count)", p.batches));
+    p.fz_tolerance = g.number("fz_tolerance", 1e-3, 0.5, "(fraction of the load)", p.fz_tolerance);
+    p.min_independent_samples =
+        g.number("min_independent_samples", 2, 1e4, "(samples' worth, n / tau)", p.min_independent_samples);
     // The bed's time step suits grain-grain contacts; a stiff wheel pressing angular grains can
     // need less (polyhedra at i = 0.1 on the quick bed overlapped 0.54 d at the bed's dt).
     p.dt_scale = g.number("dt_scale", 0.06, 1, "(fraction of the bed's time step)", p.dt_scale);

@@ -23,8 +23,9 @@ rig:
   vertical_damping_Ns_m: 1000   # on the bounce only (v_z less its running mean)
   damping_window_s: 0.05
   steady_fraction: 0.5    # average over the last half of the drive
-  batches: 8
   dt_scale: 1.0           # time step = this x the bed's (0.5 if a stiff wheel crushes angular grains)
+  fz_tolerance: 0.03      # steady only if Fz averages the load within 3 %
+  min_independent_samples: 4   # ... and the window holds >= 4 independent samples (n / tau)
 contact: {wheel_friction: 0.8, wheel_E_Pa: 7.0e10, wheel_poisson: 0.33, wheel_restitution: 0.5}
 output: {dir: ../../out/wheel-quick, checkpoint_every_s: 60, vtk_snapshots: 4}   # relative to this file
 threads: 2

@@ -7,15 +7,15 @@ usage: compare.py --interlock DIR --liggghts DIR [DIR ...] [--out DIR] [--label 
 --liggghts DIR:  the folder interlock-peer-export wrote and LIGGGHTS ran in (params.json,
                  surface.csv, wheel_mesh.stl, liggghts_series.txt, log.liggghts, wall_s.txt).
 Both series are averaged over the same steady window, interlock's own (summary.json window_s:
-the last steady_fraction of the samples at full speed), with the rig's batch means (8 batches)
-for the standard errors. Sinkage is computed for both codes by one formula: the undisturbed
+the last steady_fraction of the samples at full speed), with the rig's autocorrelation-aware standard
+errors (integrated autocorrelation time, wheel/series_stats.hpp). Sinkage is computed for both codes by one formula: the undisturbed
 surface at the wheel's x (the rig's height map, surface.csv) minus the wheel's lowest point
 (centre z + the lowest mesh vertex at the wheel's rotation angle); for interlock it is also
 read from its own column as a check of the formula.
 More than one LIGGGHTS folder: further realisations of the same case (another MPI decomposition
 or neighbour skin changes the summation order, and the run diverges chaotically); the table then
 adds the mean over the realisations with the between-run standard deviation, which (unlike the
-batch-means SE of one run) measures run-to-run scatter of the transient.
+SE of one run) measures run-to-run scatter of the transient.
 Writes OUT/crosscheck.csv, OUT/crosscheck.md (and OUT/crosscheck.png when matplotlib is there).
 """
 import argparse
@@ -27,20 +27,32 @@ import os
 import re
 
 
-def batch_mean_se(y, nb):
+def series_mean_se(y):
+    """Mean and standard error of a correlated series, as the rig computes them
+    (wheel/series_stats.cpp): SE = sd * sqrt(tau / n), tau from Geyer's initial monotone
+    sequence of the biased autocovariances up to lag n/2, floored at 1. The rig no longer uses
+    batches of a fixed count: they were shorter than the bounce)."""
     n = len(y)
-    nb = min(nb, n)
-    if nb == 0:
+    if n == 0:
         return float("nan"), float("nan")
-    means = []
-    for b in range(nb):
-        i0, i1 = b * n // nb, (b + 1) * n // nb
-        means.append(sum(y[i0:i1]) / (i1 - i0))
-    m = sum(means) / nb
-    if nb < 2:
+    m = sum(y) / n
+    if n < 2:
         return m, 0.0
-    var = sum((x - m) ** 2 for x in means) / (nb - 1)
-    return m, math.sqrt(var / nb)
+    d = [v - m for v in y]
+    sd = math.sqrt(sum(x * x for x in d) / (n - 1))
+    tau = 1.0
+    if n >= 4:
+        g = [sum(d[i] * d[i + k] for i in range(n - k)) / n for k in range(n // 2 + 1)]
+        if g[0] > 0:
+            total, prev, k = 0.0, float("inf"), 0
+            while 2 * k + 1 < len(g):
+                G = g[2 * k] + g[2 * k + 1]
+                if not G > 0:
+                    break
+                G = min(G, prev)
+                total, prev, k = total + G, G, k + 1
+            tau = max(1.0, (-g[0] + 2 * total) / g[0])
+    return m, sd * math.sqrt(tau / n)
 
 
 def read_stl_vertices(path):
@@ -141,7 +153,6 @@ def main():
         P = json.load(f)
     surf = Surface(os.path.join(a.liggghts, "surface.csv"))
     verts = read_stl_vertices(os.path.join(a.liggghts, "wheel_mesh.stl"))
-    nb = P["rig"]["batches"]
     h = P["output_interval_s"]
 
     I, S = read_interlock(a.interlock)
@@ -175,8 +186,8 @@ def main():
     ]
     table = []
     for name, unit, sc, ik, lk in qty:
-        mi, si = batch_mean_se([r[ik] * sc for r in Iw], nb)
-        ml, sl = batch_mean_se([r[lk] * sc for r in Lw], nb)
+        mi, si = series_mean_se([r[ik] * sc for r in Iw])
+        ml, sl = series_mean_se([r[lk] * sc for r in Lw])
         diff = ml - mi
         sed = math.hypot(si, sl)
         rel = diff / abs(mi) if mi != 0 else float("nan")
@@ -189,7 +200,7 @@ def main():
     multi = []
     if extra:
         for (name, unit, sc, ik, lk), r in zip(qty, table):
-            ms = [batch_mean_se([x[lk] * sc for x in W], nb)[0] for W in reals]
+            ms = [series_mean_se([x[lk] * sc for x in W])[0] for W in reals]
             n = len(ms)
             mean = sum(ms) / n
             sd = math.sqrt(sum((x - mean) ** 2 for x in ms) / (n - 1))
@@ -197,7 +208,7 @@ def main():
                               rel=(mean - r["interlock"]) / abs(r["interlock"]) if r["interlock"] else float("nan"),
                               z=(r["interlock"] - mean) / (sd * math.sqrt(1 + 1.0 / n)) if sd > 0 else float("nan")))
     # Checks and context.
-    mi2, _ = batch_mean_se([r["sink2"] * 1e3 for r in Iw], nb)
+    mi2, _ = series_mean_se([r["sink2"] * 1e3 for r in Iw])
     vI = (Iw[-1]["x_m"] - Iw[0]["x_m"]) / (Iw[-1]["t_s"] - Iw[0]["t_s"])
     vL = (Lw[-1]["v_xw"] - Lw[0]["v_xw"]) / (Lw[-1]["t_s"] - Lw[0]["t_s"])
     zI = (Iw[-1]["z_m"] - Iw[0]["z_m"]) / (Iw[-1]["t_s"] - Iw[0]["t_s"])
@@ -218,9 +229,9 @@ def main():
     lines = []
     lines.append("# Single-wheel cross-check: interlock vs LIGGGHTS-PUBLIC 3.8.0%s\n" % (" — " + a.label if a.label else ""))
     lines.append("Slip %.2f, omega %.2f rad/s, load %.0f N, %d spheres of %.0f mm, dt %.3g s; window %.3f–%.3f s "
-                 "(interlock %d samples, LIGGGHTS %d), batch-means SE over %d batches.\n"
+                 "(interlock %d samples, LIGGGHTS %d), SE from the integrated autocorrelation time.\n"
                  % (P["slip"], P["omega_rad_s"], P["rig"]["load_N"], P["grains"], 1e3 * P["grain_diameter_m"], dt,
-                    t0, t1, len(Iw), len(Lw), nb))
+                    t0, t1, len(Iw), len(Lw)))
     lines.append("| quantity | interlock | LIGGGHTS | LIGGGHTS − interlock | relative | diff / SE |")
     lines.append("|---|---|---|---|---|---|")
     for r in table:

@@ -17,7 +17,6 @@ rig:
   vertical_damping_Ns_m: 1000
   damping_window_s: 0.05
   steady_fraction: 0.5
-  batches: 8
 contact: {wheel_friction: 0.8, wheel_E_Pa: 7.0e10, wheel_poisson: 0.33, wheel_restitution: 0.5}
 output: {dir: ../../../out/peer-wheel/interlock, checkpoint_every_s: 0, vtk_snapshots: 0}
 threads: 2

@@ -290,7 +290,10 @@ DiagnoseConfig loadDiagnoseConfig(const std::string& measured, const std::string
   c.plan_path = plan;
   const MeasuredData m = readMeasured(measured);
   loadWheelConfig(baseline);  // a bad baseline is named before anything runs
-  if (plan.empty()) return c;
+  if (plan.empty()) {
+    c.candidate_replicates = c.replicates;
+    return c;
+  }
   const Reader r = Reader::load(plan);
   r.onlyKeys({"fit_slips", "replicates", "replicate_by", "candidate_replicates", "candidates", "candidates_if_fits", "triaxial", "p_value", "min_aic_gain", "runs_dir", "output", "jobs",
               "threads"});
@@ -301,7 +304,7 @@ DiagnoseConfig loadDiagnoseConfig(const std::string& measured, const std::string
   }
   c.replicates = static_cast<int>(r.number("replicates", 1, 8, "(realisations of the baseline)", c.replicates));
   c.candidate_replicates = static_cast<int>(
-      r.number("candidate_replicates", 1, 8, "(realisations of each candidate level)", c.candidate_replicates));
+      r.number("candidate_replicates", 1, 8, "(realisations of each candidate level)", c.replicates));
   if (r.has("replicate_by")) {
     const std::string b = r.text("replicate_by");
     if (b != "bed-seed" && b != "start-x") r.fail("replicate_by", "'" + b + "' is unknown; use bed-seed or start-x");
@@ -476,24 +479,20 @@ const CaseResult* caseOf(const VariantResult& v, double s, double omega) {
   return nullptr;
 }
 
-// The baseline prediction: the mean of its realisations; their pooled scatter is the
-// simulation's own noise (a single realisation of any variant scatters by that much).
-struct BaselineRuns {
+// A model's prediction from its realisations: their mean; their pooled scatter is that model's
+// own noise (a single realisation scatters by that much).
+struct RealisationRuns {
   Prediction base;
   double v_dp = 0, v_sk = 0;                   ///< realisation variance of one run, pooled
   int dof = 0;                                 ///< its degrees of freedom
   std::vector<double> run_var_dp, run_var_sk;  ///< per slip of `base`
-  bool complete = false;                       ///< every measured slip has a baseline mean
-  double runVar(double s, bool dp) const {
-    for (std::size_t i = 0; i < base.slip.size(); ++i)
-      if (near(base.slip[i], s)) return dp ? run_var_dp[i] : run_var_sk[i];
-    return dp ? v_dp : v_sk;
-  }
+  bool complete = false;                       ///< every measured slip has a mean
+  int realisations = 0;
 };
 
-BaselineRuns baselineOf(const std::vector<VariantResult>& res, const std::vector<int>& base_vars,
-                        const std::vector<double>& slips, double omega) {
-  BaselineRuns R;
+RealisationRuns realisationsOf(const std::vector<VariantResult>& res, const std::vector<int>& base_vars,
+                               const std::vector<double>& slips, double omega) {
+  RealisationRuns R;
   Prediction& base = R.base;
   double ss_dp = 0, ss_sk = 0, se2_dp = 0, se2_sk = 0;
   int& dof = R.dof;
@@ -518,7 +517,7 @@ BaselineRuns baselineOf(const std::vector<VariantResult>& res, const std::vector
     base.slip.push_back(s), base.dp_N.push_back(mdp), base.sink_m.push_back(msk), base.steady.push_back(steady);
   }
   // Realisation variance of one run: pooled between realisations, never below the mean
-  // within-run (batch-means) SE^2. With 3 or more realisations a slip gets its own (run-to-run
+  // within-run SE^2 (the rig's autocorrelation-aware SE). With 3 or more realisations a slip gets its own (run-to-run
   // scatter grows with slip: the wheel passes fewer grains), floored at a quarter of the pooled.
   R.v_dp = std::max(dof > 0 ? ss_dp / dof : 0.0, nse ? se2_dp / nse : 0.0);
   R.v_sk = std::max(dof > 0 ? ss_sk / dof : 0.0, nse ? se2_sk / nse : 0.0);
@@ -529,16 +528,37 @@ BaselineRuns baselineOf(const std::vector<VariantResult>& res, const std::vector
       R.run_var_sk[i] = std::max(slip_ss_sk[i] / (slip_n[i] - 1), 0.25 * R.v_sk);
     }
     base.var_dp.push_back(R.run_var_dp[i] / slip_n[i]), base.var_sink.push_back(R.run_var_sk[i] / slip_n[i]);
+    base.run_var_dp.push_back(R.run_var_dp[i]), base.run_var_sink.push_back(R.run_var_sk[i]);
+    base.runs.push_back(slip_n[i]);
   }
   R.complete = base.slip.size() == slips.size();
+  R.realisations = static_cast<int>(base_vars.size());
   return R;
 }
 
 }  // namespace
 
+Prediction realisationPrediction(const std::vector<VariantResult>& res, const std::vector<int>& vars,
+                                 const std::vector<double>& slips, double omega, const Prediction* borrow) {
+  const RealisationRuns R = realisationsOf(res, vars, slips, omega);
+  if (R.dof > 0 || !borrow) return R.base;
+  // One realisation: it cannot show its own scatter, so it takes the reference model's per-run
+  // variance at each slip (never below its own within-run SE^2).
+  Prediction p = R.base;
+  for (std::size_t i = 0; i < p.slip.size(); ++i) {
+    const auto it = std::find_if(borrow->slip.begin(), borrow->slip.end(), [&](double x) { return near(x, p.slip[i]); });
+    if (it == borrow->slip.end()) continue;
+    const std::size_t j = it - borrow->slip.begin();
+    p.var_dp[i] = std::max(p.var_dp[i], borrow->run_var_dp[j]);
+    p.var_sink[i] = std::max(p.var_sink[i], borrow->run_var_sink[j]);
+  }
+  return p;
+}
+
 int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
   if (jobs_override > 0) c.jobs = jobs_override;
   if (threads_override > 0) c.threads = threads_override;
+  if (c.candidate_replicates <= 0) c.candidate_replicates = c.replicates;  // like with like
   const auto t0 = std::chrono::steady_clock::now();
   const MeasuredData meas = readMeasured(c.measured_path);
   const WheelRunConfig base_cfg = loadWheelConfig(c.baseline_path);
@@ -632,7 +652,7 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
   stage1.variants.resize(base_vars.size());
   std::vector<VariantResult> res = runPlan(stage1, *farm);
   // The baseline's results are final after this stage (the second keeps them): summarised once.
-  const BaselineRuns BR = baselineOf(res, base_vars, slips, omega);
+  const RealisationRuns BR = realisationsOf(res, base_vars, slips, omega);
   const bool run_cands =
       c.candidates_if_fits || !decide(meas, BR.base, BR.complete, slips, fit, held, {}, c.p_value, c.min_aic_gain).fits;
   if (run_cands) {
@@ -653,24 +673,11 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
                                     [](const VariantResult& v) { return v.complete; });
   const double runs_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  auto caseAt = [&](int var, double s) { return caseOf(res[var], s, omega); };
   const Prediction& base = BR.base;
   const double v_dp = BR.v_dp, v_sk = BR.v_sk;
   const int dof = BR.dof;
-  auto runVar = [&](double s, bool dp) { return BR.runVar(s, dp); };
   const bool base_complete = BR.complete;
 
-  auto predictionOf = [&](int var) {
-    Prediction p;
-    for (double s : slips)
-      if (const auto* k = caseAt(var, s)) {
-        p.slip.push_back(s), p.dp_N.push_back(k->summary.dp_N), p.sink_m.push_back(k->summary.sinkage_m);
-        p.var_dp.push_back(std::max(runVar(s, true), k->summary.dp_se_N * k->summary.dp_se_N));
-        p.var_sink.push_back(std::max(runVar(s, false), k->summary.sinkage_se_m * k->summary.sinkage_se_m));
-        p.steady.push_back(k->summary.steady);
-      }
-    return p;
-  };
   std::vector<CandidateInput> cin;
   for (const auto& cr : cands) {
     CandidateInput ci;
@@ -678,20 +685,12 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
     ci.incomplete_note = " (see error.txt in " + plan.out_dir + ")";
     if (!run_cands) ci.not_run = "not run: the baseline fits within noise (candidates_if_fits: true runs it)";
     for (const auto& rv : cr.realisations) {
-      // A level with several realisations: their mean, with the realisation variance / R.
-      std::vector<Prediction> ps;
+      // Each level is scored with its own realisations' mean and its own scatter (like with like:
+      // a model scored with another's, smaller, variance would gain chi2 for nothing); a single
+      // realisation borrows the baseline's per-run variance.
       bool done = true;
-      for (int v : rv) ps.push_back(predictionOf(v)), done = done && res[v].complete;
-      Prediction m = ps.front();
-      if (done && ps.size() > 1)
-        for (std::size_t i = 0; i < m.slip.size(); ++i) {
-          double dp = 0, sk = 0, vdp = 0, vsk = 0;
-          for (const auto& q : ps) dp += q.dp_N[i], sk += q.sink_m[i], vdp += q.var_dp[i], vsk += q.var_sink[i];
-          const double n = static_cast<double>(ps.size());
-          m.dp_N[i] = dp / n, m.sink_m[i] = sk / n, m.var_dp[i] = vdp / (n * n), m.var_sink[i] = vsk / (n * n);
-          for (const auto& q : ps) m.steady[i] = m.steady[i] && q.steady[i];
-        }
-      ci.levels.push_back(m), ci.complete.push_back(done);
+      for (int v : rv) done = done && res[v].complete;
+      ci.levels.push_back(realisationPrediction(res, rv, slips, omega, &base)), ci.complete.push_back(done);
     }
     cin.push_back(ci);
   }
@@ -723,7 +722,7 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
     char t[512];
     std::snprintf(t, sizeof t,
                   "one run scatters by %.2f N in DP and %.2f mm in sinkage (pooled over %d degrees of freedom from %d "
-                  "realisations by %s; floor: the batch-means SE; per slip when there are 3 or more)",
+                  "realisations by %s; floor: the within-run SE; per slip when there are 3 or more)",
                   std::sqrt(v_dp), 1e3 * std::sqrt(v_sk), dof, reps, by_x ? "wheel start position" : "bed seed");
     ev.push_back({{"what", "simulation noise"}, {"sd_dp_N", std::sqrt(v_dp)}, {"sd_sinkage_m", std::sqrt(v_sk)},
                   {"dof", dof}, {"finding", t}});

@@ -38,8 +38,9 @@
 ///   replicates: 2                   # baseline realisations (1: no scatter estimate; SE only)
 ///   replicate_by: bed-seed          # or start-x: the same bed, the wheel started k grain sizes
 ///                                   # further on (no new bed; misses bed-to-bed scatter)
-///   candidate_replicates: 1         # realisations of each candidate level, made the same way;
-///                                   # their mean is scored (a single run is as noisy as one)
+///   candidate_replicates: 2         # realisations of each candidate level, made the same way
+///                                   # (default: replicates); their mean is scored with their own
+///                                   # scatter (one realisation borrows the baseline's)
 ///   candidates:                     # replaces the defaults
 ///     - name: rolling-resistance
 ///       levels: [{grain_contact: {rolling_friction: 0.1}}, {grain_contact: {rolling_friction: 0.3}}]
@@ -73,7 +74,7 @@ struct DiagnoseConfig {
   std::vector<double> fit_slips;                   ///< empty: the default rule
   int replicates = 2;
   bool replicate_by_start_x = false;  ///< else by bed seed
-  int candidate_replicates = 1;       ///< realisations of each candidate level (as the baseline's)
+  int candidate_replicates = 0;       ///< realisations of each candidate level (0: as many as the baseline's)
   bool candidates_given = false;
   std::vector<DiagnoseCandidate> candidates;
   /// The baseline runs first; when it fits within noise the verdict is "none" whatever the
@@ -96,7 +97,16 @@ std::vector<DiagnoseCandidate> defaultCandidates(const WheelRunConfig& baseline)
 struct Prediction {
   std::vector<double> slip, dp_N, sink_m, var_dp, var_sink;
   std::vector<char> steady;
+  std::vector<double> run_var_dp, run_var_sink;  ///< variance of one realisation (var_* x runs)
+  std::vector<int> runs;                         ///< realisations behind each mean
 };
+/// A model's prediction from the realisations `vars` of `res` at `slips`: per slip the mean of
+/// the runs, and as its variance the model's own per-run variance (pooled between its
+/// realisations; per slip with 3 or more; never below the mean within-run SE^2) over the number
+/// of runs. With one realisation there is no own scatter: it takes `borrow`'s per-run variance
+/// (the baseline's) when given.
+Prediction realisationPrediction(const std::vector<VariantResult>& res, const std::vector<int>& vars,
+                                 const std::vector<double>& slips, double omega, const Prediction* borrow);
 /// Mobility regime of a slip: "low" (< 0.3), "intermediate" (0.3..0.6), "high" (> 0.6).
 std::string regimeOf(double slip);
 /// Chi-square survival function P(X >= x) for k degrees of freedom.

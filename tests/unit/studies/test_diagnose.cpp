@@ -293,3 +293,68 @@ TEST(SynthesizeRuns, AveragesRepeatedRunsAndStatesTheirSpread) {
   EXPECT_EQ(one.meta.count("runs"), 0u);
   EXPECT_DOUBLE_EQ(one.points[0].dp_sd_N, 2.0);
 }
+
+namespace {
+/// A variant's cases at `slips` with the given DP (N), sinkage (m) and a within-run SE each.
+VariantResult runOf(const std::vector<double>& slips, const std::vector<double>& dp, const std::vector<double>& sk) {
+  VariantResult v;
+  for (std::size_t i = 0; i < slips.size(); ++i) {
+    CaseResult c{};
+    c.slip = slips[i], c.omega_rad_s = 2.0;
+    c.summary.slip = slips[i], c.summary.dp_N = dp[i], c.summary.sinkage_m = sk[i];
+    c.summary.dp_se_N = 0.5, c.summary.sinkage_se_m = 2e-4, c.summary.steady = true;
+    v.cases.push_back(c);
+  }
+  return v;
+}
+}  // namespace
+
+// Like with like: a candidate whose realisations are the baseline's own runs is the same model,
+// so it must score exactly the baseline's chi2 (AIC gain = -2 x its fitted parameters) and never
+// be named. Scored with the baseline's variance over 2 runs but its own over 1 (the old default,
+// candidate_replicates 1) such a candidate gained +8.8 ... +35.
+TEST(DiagnoseLikeWithLike, ACandidateIdenticalToTheBaselineGainsNothing) {
+  const std::vector<double> slips = {0.0, 0.3, 0.7};
+  std::vector<VariantResult> res = {runOf(slips, {5, 20, 40}, {0.004, 0.008, 0.015}),
+                                    runOf(slips, {9, 17, 46}, {0.006, 0.007, 0.018})};
+  res.push_back(res[0]), res.push_back(res[1]);  // the candidate: the very same runs
+  const Prediction base = realisationPrediction(res, {0, 1}, slips, 2.0, nullptr);
+  const Prediction same = realisationPrediction(res, {2, 3}, slips, 2.0, &base);
+  // Own variance: pooled between the two runs (dof 3), over 2 runs.
+  double ss = 0;
+  for (std::size_t i = 0; i < slips.size(); ++i) ss += std::pow(res[0].cases[i].summary.dp_N - base.dp_N[i], 2) * 2;
+  EXPECT_NEAR(base.var_dp[0], ss / 3 / 2, 1e-12);
+  EXPECT_EQ(base.runs[0], 2);
+  MeasuredData m;
+  m.load_N = 20;
+  m.points = {{0.0, 15.0, 2.0, 0.001, 0.001}, {0.3, 30.0, 2.0, 0.004, 0.001}, {0.7, 50.0, 2.0, 0.010, 0.001}};
+  CandidateInput c;
+  c.name = "same", c.parameters = 1, c.levels = {same}, c.complete = {1};
+  const Decision D = decide(m, base, true, slips, {0.0, 0.3}, {0.7}, {c}, 0.05, 4);
+  ASSERT_FALSE(D.fits);  // the data are far off: the candidates are scored
+  EXPECT_DOUBLE_EQ(D.scores[0].all.chi2, D.b_all.chi2);
+  EXPECT_DOUBLE_EQ(D.scores[0].aic_gain, -2.0);
+  EXPECT_FALSE(D.scores[0].warranted);
+  EXPECT_LT(D.cause, 0);
+  // One realisation cannot show its own scatter: it borrows the baseline's per-run variance, so
+  // its mean (one run) carries twice the variance of the baseline's (two runs).
+  const Prediction one = realisationPrediction(res, {2}, slips, 2.0, &base);
+  EXPECT_EQ(one.runs[0], 1);
+  EXPECT_NEAR(one.var_dp[0], 2 * base.var_dp[0], 1e-12);
+  EXPECT_NEAR(one.var_sink[2], 2 * base.var_sink[2], 1e-15);
+}
+
+TEST(DiagnoseLikeWithLike, CandidatesDefaultToAsManyRealisationsAsTheBaseline) {
+  const fs::path dir = fs::temp_directory_path() / "interlock_diag_reps";
+  fs::create_directories(dir);
+  const std::string meas = (dir / "m.csv").string(), plan = (dir / "plan.yaml").string();
+  std::ofstream(meas) << "# wheel: w\n# load_N: 20\n# soil: s\n# source: unit test\nslip,dp_N,dp_sd_N,sinkage_mm,sinkage_sd_mm\n"
+                         "0.1,10,2,5,1\n";
+  const std::string base = (dir / "w.yaml").string();
+  std::ofstream(base) << "preset: quick\n";
+  std::ofstream(plan) << "replicates: 3\n";
+  EXPECT_EQ(loadDiagnoseConfig(meas, base, plan).candidate_replicates, 3);
+  std::ofstream(plan) << "replicates: 3\ncandidate_replicates: 1\n";
+  EXPECT_EQ(loadDiagnoseConfig(meas, base, plan).candidate_replicates, 1);
+  EXPECT_EQ(loadDiagnoseConfig(meas, base, "").candidate_replicates, loadDiagnoseConfig(meas, base, "").replicates);
+}

@@ -113,6 +113,7 @@ bed::TriaxialSpec triaxialOf(const WheelRunConfig& c, const DiagnoseConfig& d, c
 /// the observed values and every bootstrap draw go through the same code.
 struct PairInput {
   std::vector<double> slip, m_dp, m_sk, b_dp, b_sk, c_dp, c_sk, s2_dp_b, s2_sk_b, s2_dp_c, s2_sk_c;
+  bool use_dp = true, use_sk = true;  ///< the quantities the data have
 };
 std::vector<double> pairMetrics(const PairInput& p, const std::vector<double>& mdp, const std::vector<double>& msk,
                                 const std::vector<double>& bdp, const std::vector<double>& bsk,
@@ -123,8 +124,11 @@ std::vector<double> pairMetrics(const PairInput& p, const std::vector<double>& m
   int rn[3] = {0};
   const std::size_t n = p.slip.size();
   for (std::size_t i = 0; i < n; ++i) {
-    const double eb = bdp[i] - mdp[i], ec = cdp[i] - mdp[i], kb = bsk[i] - msk[i], kc = csk[i] - msk[i];
-    const double chib = eb * eb / p.s2_dp_b[i] + kb * kb / p.s2_sk_b[i], chic = ec * ec / p.s2_dp_c[i] + kc * kc / p.s2_sk_c[i];
+    // A quantity the data lack has no residual (its columns hold zeros and stay out of chi2).
+    const double eb = p.use_dp ? bdp[i] - mdp[i] : 0, ec = p.use_dp ? cdp[i] - mdp[i] : 0;
+    const double kb = p.use_sk ? bsk[i] - msk[i] : 0, kc = p.use_sk ? csk[i] - msk[i] : 0;
+    const double chib = (p.use_dp ? eb * eb / p.s2_dp_b[i] : 0) + (p.use_sk ? kb * kb / p.s2_sk_b[i] : 0);
+    const double chic = (p.use_dp ? ec * ec / p.s2_dp_c[i] : 0) + (p.use_sk ? kc * kc / p.s2_sk_c[i] : 0);
     sdb += eb * eb, sdc += ec * ec, ssb += kb * kb, ssc += kc * kc, xb += chib, xc += chic;
     const int r = regimeOf(p.slip[i]) == "low" ? 0 : regimeOf(p.slip[i]) == "intermediate" ? 1 : 2;
     rsdb[r] += eb * eb, rsdc[r] += ec * ec, rssb[r] += kb * kb, rssc[r] += kc * kc, rxb[r] += chib, rxc[r] += chic;
@@ -208,11 +212,11 @@ Score scoreOf(const Prediction& p, const MeasuredData& m, const std::vector<doub
     if (!q || (!slips.empty() && !contains(slips, p.slip[i]))) continue;
     const double edp = p.dp_N[i] - q->dp_N, esk = p.sink_m[i] - q->sinkage_m;
     const double sdp_m = m.se(q->dp_sd_N), ssk_m = m.se(q->sinkage_sd_m);  // the measured mean's uncertainty
-    s.chi2 += edp * edp / (sdp_m * sdp_m + p.var_dp[i]) + esk * esk / (ssk_m * ssk_m + p.var_sink[i]);
-    sdp += edp * edp, ssk += esk * esk, rdp += edp, rsk += esk;
+    if (m.has_dp) s.chi2 += edp * edp / (sdp_m * sdp_m + p.var_dp[i]), sdp += edp * edp, rdp += edp;
+    if (m.has_sinkage) s.chi2 += esk * esk / (ssk_m * ssk_m + p.var_sink[i]), ssk += esk * esk, rsk += esk;
     ++np;
   }
-  s.n = 2 * np;
+  s.n = (m.has_dp + m.has_sinkage) * np;
   if (np > 0) {
     s.rmse_dp_N = std::sqrt(sdp / np), s.rmse_sinkage_m = std::sqrt(ssk / np);
     s.mean_dp_resid_N = rdp / np, s.mean_sink_resid_m = rsk / np;
@@ -392,6 +396,7 @@ Decision decide(const MeasuredData& meas, const Prediction& base, bool base_comp
   // Pair inputs of baseline and a prediction on the slips both have.
   auto pairOf = [&](const Prediction& cp, std::vector<double>& sd_dp, std::vector<double>& sd_sk) {
     PairInput P;
+    P.use_dp = meas.has_dp, P.use_sk = meas.has_sinkage;
     sd_dp.clear(), sd_sk.clear();
     for (std::size_t i = 0; i < base.slip.size(); ++i) {
       const double s = base.slip[i];
@@ -743,7 +748,7 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
                   {"mean_dp_residual_N", w.mean_dp_resid_N}, {"mean_sinkage_residual_m", w.mean_sink_resid_m},
                   {"finding", t}});
   }
-  if (base.slip.size() >= 2) {
+  if (base.slip.size() >= 2 && meas.has_sinkage) {
     // Sinkage pattern: least-squares slope of sinkage with slip, simulated and measured.
     auto slope = [](const std::vector<double>& x, const std::vector<double>& y) {
       double mx = 0, my = 0;

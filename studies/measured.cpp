@@ -47,10 +47,10 @@ struct Quantity {
 const std::vector<Quantity>& quantities() {
   static const std::vector<Quantity> q = {
       {"slip", {{"slip", 1.0}}, true},
-      {"dp", {{"dp_N", 1.0}, {"dp_kN", 1e3}}, true},
-      {"dp_sd", {{"dp_sd_N", 1.0}, {"dp_sd_kN", 1e3}}, true},
-      {"sinkage", {{"sinkage_m", 1.0}, {"sinkage_mm", 1e-3}}, true},
-      {"sinkage_sd", {{"sinkage_sd_m", 1.0}, {"sinkage_sd_mm", 1e-3}}, true},
+      {"dp", {{"dp_N", 1.0}, {"dp_kN", 1e3}}, false},
+      {"dp_sd", {{"dp_sd_N", 1.0}, {"dp_sd_kN", 1e3}}, false},
+      {"sinkage", {{"sinkage_m", 1.0}, {"sinkage_mm", 1e-3}}, false},
+      {"sinkage_sd", {{"sinkage_sd_m", 1.0}, {"sinkage_sd_mm", 1e-3}}, false},
       {"torque", {{"torque_Nm", 1.0}}, false},
       {"torque_sd", {{"torque_sd_Nm", 1.0}}, false},
   };
@@ -117,9 +117,16 @@ MeasuredData readMeasured(const std::string& path) {
       }
       for (const auto& q : quantities())
         if (q.required && !col.count(q.stem)) fail(ln, "column " + accepted(q) + " is missing from the header");
-      if (col.count("torque") != col.count("torque_sd"))
-        fail(ln, "torque needs both torque_Nm and its spread torque_sd_Nm (or neither)");
-      d.has_torque = col.count("torque") > 0;
+      const char* names[3][3] = {{"dp", "dp_N (or dp_kN)", "dp_sd_N"},
+                                 {"sinkage", "sinkage_m (or sinkage_mm)", "sinkage_sd_m (or sinkage_sd_mm)"},
+                                 {"torque", "torque_Nm", "torque_sd_Nm"}};
+      for (const auto& q : names)
+        if (col.count(q[0]) != col.count(std::string(q[0]) + "_sd"))
+          fail(ln, std::string(q[0]) + " needs both its value column " + q[1] + " and its spread " + q[2] + " (or neither)");
+      d.has_dp = col.count("dp") > 0, d.has_sinkage = col.count("sinkage") > 0, d.has_torque = col.count("torque") > 0;
+      if (!d.has_dp && !d.has_sinkage && !d.has_torque)
+        fail(ln, "no measured quantity: give at least one of dp_N, sinkage_m (or sinkage_mm), torque_Nm, each with "
+                 "its spread column (dp_sd_N, sinkage_sd_m, torque_sd_Nm)");
       continue;
     }
     const auto cells = split(t);
@@ -148,8 +155,8 @@ MeasuredData readMeasured(const std::string& path) {
       fail(ln, "slip " + cells[col["slip"].first] + " is listed twice (also line " + std::to_string(seen[p.slip]) +
                    "); average repeats into one row and give their spread");
     seen[p.slip] = ln;
-    p.dp_N = get("dp"), p.dp_sd_N = get("dp_sd");
-    p.sinkage_m = get("sinkage"), p.sinkage_sd_m = get("sinkage_sd");
+    if (d.has_dp) p.dp_N = get("dp"), p.dp_sd_N = get("dp_sd");
+    if (d.has_sinkage) p.sinkage_m = get("sinkage"), p.sinkage_sd_m = get("sinkage_sd");
     if (d.has_torque) p.torque_Nm = get("torque"), p.torque_sd_Nm = get("torque_sd");
     for (const char* s : {"dp_sd", "sinkage_sd", "torque_sd"})
       if (col.count(s) && !(get(s) > 0))
@@ -157,7 +164,8 @@ MeasuredData readMeasured(const std::string& path) {
                      "': a spread must be > 0 (the standard deviation of repeated runs; estimate it if unknown)");
     d.points.push_back(p);
   }
-  if (header.empty()) throw ConfigError(path + ": no header row (slip,dp_N,dp_sd_N,sinkage_m,sinkage_sd_m[,torque_Nm,torque_sd_Nm])");
+  if (header.empty())
+    throw ConfigError(path + ": no header row (slip and any of dp_N,dp_sd_N / sinkage_m,sinkage_sd_m / torque_Nm,torque_sd_Nm)");
   if (d.points.empty()) throw ConfigError(path + ": no data rows after the header (line " + std::to_string(header_line) + ")");
   for (const char* k : {"wheel", "load_N", "soil", "source"})
     if (!d.meta.count(k) || d.meta[k].empty())
@@ -203,9 +211,12 @@ std::string measuredCsv(const MeasuredData& d) {
     if (meta.count(k)) os << "# " << k << ": " << meta[k] << "\n";
   for (const auto& [k, v] : meta)
     if (k != "wheel" && k != "load_N" && k != "soil" && k != "source") os << "# " << k << ": " << v << "\n";
-  os << "slip,dp_N,dp_sd_N,sinkage_m,sinkage_sd_m" << (d.has_torque ? ",torque_Nm,torque_sd_Nm" : "") << "\n";
+  os << "slip" << (d.has_dp ? ",dp_N,dp_sd_N" : "") << (d.has_sinkage ? ",sinkage_m,sinkage_sd_m" : "")
+     << (d.has_torque ? ",torque_Nm,torque_sd_Nm" : "") << "\n";
   for (const auto& p : d.points) {
-    os << p.slip << "," << p.dp_N << "," << p.dp_sd_N << "," << p.sinkage_m << "," << p.sinkage_sd_m;
+    os << p.slip;
+    if (d.has_dp) os << "," << p.dp_N << "," << p.dp_sd_N;
+    if (d.has_sinkage) os << "," << p.sinkage_m << "," << p.sinkage_sd_m;
     if (d.has_torque) os << "," << p.torque_Nm << "," << p.torque_sd_Nm;
     os << "\n";
   }

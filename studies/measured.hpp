@@ -14,8 +14,10 @@
 ///   0.0,12.1,2.0,9.5,1.1,2.3,0.3
 ///
 /// Columns in any order; each quantity names its unit in its header: drawbar pull dp_N | dp_kN,
-/// sinkage sinkage_m | sinkage_mm, torque torque_Nm (optional), and each its spread (_sd_: the
-/// standard deviation of repeated runs, > 0, same unit choices). Slip in -1..1 (braking < 0),
+/// sinkage sinkage_m | sinkage_mm, torque torque_Nm, and each its spread (_sd_: the standard
+/// deviation of repeated runs, > 0, same unit choices). Any subset of the three quantities (at
+/// least one, each with its spread): a DP-only or a sinkage-only data set is scored on what it
+/// has. Slip in -1..1 (braking < 0),
 /// each slip once (average repeats into one row and give their spread). Values are stored in SI.
 #include <cmath>
 #include <map>
@@ -26,8 +28,8 @@ namespace interlock::studies {
 
 struct MeasuredPoint {
   double slip = 0;
-  double dp_N = 0, dp_sd_N = 0;
-  double sinkage_m = 0, sinkage_sd_m = 0;
+  double dp_N = 0, dp_sd_N = 0;            ///< when MeasuredData::has_dp
+  double sinkage_m = 0, sinkage_sd_m = 0;  ///< when MeasuredData::has_sinkage
   double torque_Nm = 0, torque_sd_Nm = 0;  ///< when MeasuredData::has_torque
 };
 
@@ -36,7 +38,7 @@ struct MeasuredData {
   std::map<std::string, std::string> meta;  ///< header keys (wheel, load_N, soil, source, ...)
   double load_N = 0;
   int runs = 1;  ///< repeated runs behind each row: its mean's uncertainty is the spread / sqrt(runs)
-  bool has_torque = false;
+  bool has_dp = true, has_sinkage = true, has_torque = false;
   std::vector<MeasuredPoint> points;  ///< sorted by slip
   std::vector<double> slips() const;
   const MeasuredPoint* at(double slip) const;  ///< the point at this slip (within 1e-9), or null

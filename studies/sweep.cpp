@@ -45,16 +45,22 @@ Misfit misfitOf(const VariantResult& v, const MeasuredData& m, const std::vector
     const auto& S = c.summary;
     Misfit::Point q{c.slip, S.dp_N, p->dp_N, std::hypot(m.se(p->dp_sd_N), S.dp_se_N), S.sinkage_m, p->sinkage_m,
                     std::hypot(m.se(p->sinkage_sd_m), S.sinkage_se_m), S.steady};
-    sdp += std::pow(q.dp_sim_N - q.dp_meas_N, 2), ssk += std::pow(q.sink_sim_m - q.sink_meas_m, 2);
-    f.chi2 += std::pow((q.dp_sim_N - q.dp_meas_N) / q.dp_sigma_N, 2) +
-              std::pow((q.sink_sim_m - q.sink_meas_m) / q.sink_sigma_m, 2);
+    // Only the quantities the data have (a DP-only or sinkage-only file scores on what it has).
+    if (m.has_dp) {
+      sdp += std::pow(q.dp_sim_N - q.dp_meas_N, 2);
+      f.chi2 += std::pow((q.dp_sim_N - q.dp_meas_N) / q.dp_sigma_N, 2);
+    }
+    if (m.has_sinkage) {
+      ssk += std::pow(q.sink_sim_m - q.sink_meas_m, 2);
+      f.chi2 += std::pow((q.sink_sim_m - q.sink_meas_m) / q.sink_sigma_m, 2);
+    }
     f.points.push_back(q);
   }
   if (!f.points.empty()) {
     f.rmse_dp_N = std::sqrt(sdp / f.points.size());
     f.rmse_sinkage_m = std::sqrt(ssk / f.points.size());
   }
-  f.n = 2 * static_cast<int>(f.points.size());
+  f.n = (m.has_dp + m.has_sinkage) * static_cast<int>(f.points.size());
   return f;
 }
 

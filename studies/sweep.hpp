@@ -69,7 +69,7 @@ struct Misfit {
   std::vector<Point> points;
   double rmse_dp_N = 0, rmse_sinkage_m = 0;
   double chi2 = 0;  ///< sum of squared residuals over (measured spread^2 + simulation SE^2), DP and sinkage
-  int n = 0;        ///< residuals in chi2 (2 per slip)
+  int n = 0;        ///< residuals in chi2 (per slip: one for each of DP and sinkage the data have)
 };
 /// `slips` empty: every slip both have.
 Misfit misfitOf(const VariantResult& v, const MeasuredData& m, const std::vector<double>& slips = {});

@@ -64,8 +64,9 @@ TEST(MeasuredData, ReadsUnitsIntoSiAndSortsBySlip) {
 
 TEST(MeasuredData, BadFilesNameTheLineColumnAndFix) {
   const std::string H = kHeader;
-  EXPECT_NE(errorOf("nosink.csv", H + "slip,dp_N,dp_sd_N\n0.1,1,1\n").find("sinkage_m or sinkage_mm is missing"),
+  EXPECT_NE(errorOf("nosd.csv", H + "slip,dp_N,sinkage_mm,sinkage_sd_mm\n0.1,1,5,1\n").find("dp needs both its value column"),
             std::string::npos);
+  EXPECT_NE(errorOf("noquantity.csv", H + "slip\n0.1\n").find("no measured quantity"), std::string::npos);
   EXPECT_NE(errorOf("nounit.csv", H + "slip,dp,dp_sd_N,sinkage_m,sinkage_sd_m\n0.1,1,1,0.01,0.001\n")
                 .find("column 'dp' is not known or has no unit (name it dp_N or dp_kN)"),
             std::string::npos);
@@ -151,4 +152,41 @@ TEST(Calibration, BestPointIsTheChiSquareMinimumWithItsDeltaChiSquareRegion) {
   r.grid[0].fit.chi2 = -1;
   pickBest(r);
   EXPECT_DOUBLE_EQ(r.grid[r.best].packing, 0.60);
+}
+
+// Any subset of DP, sinkage and torque: a DP-only file (the common lab case) is read, written back
+// with its own columns only, and scored on DP alone (one residual per slip, not two).
+TEST(MeasuredData, ADpOnlyFileIsReadAndScoredOnDpAlone) {
+  const fs::path f = fs::temp_directory_path() / "interlock_dp_only.csv";
+  std::ofstream(f) << kHeader << "slip,dp_N,dp_sd_N\n0.3,20,2\n0.0,5,1\n";
+  const MeasuredData d = readMeasured(f.string());
+  EXPECT_TRUE(d.has_dp);
+  EXPECT_FALSE(d.has_sinkage);
+  EXPECT_FALSE(d.has_torque);
+  ASSERT_EQ(d.points.size(), 2u);
+  EXPECT_DOUBLE_EQ(d.points[0].dp_N, 5);
+  const std::string back = measuredCsv(d);
+  EXPECT_NE(back.find("slip,dp_N,dp_sd_N\n"), std::string::npos) << back;
+  EXPECT_EQ(back.find("sinkage"), std::string::npos) << back;
+  // Scoring: residuals 3 N and -2 N over sigma^2 = 1 + 0.5^2 and 4 + 0.5^2; the simulated sinkage,
+  // which the data cannot check, does not enter.
+  VariantResult v;
+  for (double s : {0.0, 0.3}) {
+    CaseResult c{};
+    c.slip = s, c.omega_rad_s = 2;
+    c.summary.dp_N = s == 0.0 ? 8 : 18, c.summary.dp_se_N = 0.5, c.summary.sinkage_m = 0.05, c.summary.sinkage_se_m = 1e-3;
+    v.cases.push_back(c);
+  }
+  const Misfit m = misfitOf(v, d);
+  EXPECT_EQ(m.n, 2);
+  EXPECT_NEAR(m.chi2, 9 / 1.25 + 4 / 4.25, 1e-12);
+  EXPECT_EQ(m.rmse_sinkage_m, 0.0);
+  // A sinkage-only file the same way.
+  std::ofstream(f) << kHeader << "slip,sinkage_mm,sinkage_sd_mm\n0.0,40,1\n";
+  const MeasuredData k = readMeasured(f.string());
+  EXPECT_FALSE(k.has_dp);
+  EXPECT_TRUE(k.has_sinkage);
+  const Misfit mk = misfitOf(v, k);
+  EXPECT_EQ(mk.n, 1);
+  EXPECT_NEAR(mk.chi2, std::pow(0.010, 2) / (1e-6 + 1e-6), 1e-9);
 }

@@ -23,20 +23,29 @@ def fail(msg):
     sys.exit(2)
 
 
+# Measured columns as studies/measured.hpp names them, with their factor to SI.
+UNITS = {"dp_N": ("dp_N", 1.0), "dp_kN": ("dp_N", 1e3), "dp_sd_N": ("dp_sd_N", 1.0), "dp_sd_kN": ("dp_sd_N", 1e3),
+         "sinkage_m": ("sinkage_m", 1.0), "sinkage_mm": ("sinkage_m", 1e-3), "sinkage_sd_m": ("sinkage_sd_m", 1.0),
+         "sinkage_sd_mm": ("sinkage_sd_m", 1e-3), "torque_Nm": ("torque_Nm", 1.0), "torque_sd_Nm": ("torque_sd_Nm", 1.0),
+         "slip": ("slip", 1.0)}
+
+
 def read_measured(path):
+    """Rows in SI (any subset of DP and sinkage, in any of the units measured.hpp accepts)."""
     try:
         with open(path) as f:
             rows = [r for r in f if not r.startswith("#") and r.strip()]
     except OSError as e:
         fail(f"{path}: cannot read measured data ({e.strerror})")
     rd = csv.DictReader(rows)
-    need = {"slip", "dp_N", "sinkage_m"}
-    if not rd.fieldnames or not need <= set(rd.fieldnames):
-        fail(f"{path}: header must contain {sorted(need)}; got {rd.fieldnames}")
+    names = set(rd.fieldnames or [])
+    si = {UNITS[n][0] for n in names if n in UNITS}
+    if "slip" not in si or not ({"dp_N", "sinkage_m"} & si):
+        fail(f"{path}: header must contain slip and dp_N (or dp_kN) and/or sinkage_m (or sinkage_mm); got {rd.fieldnames}")
     out = []
     for k, r in enumerate(rd, start=2):
         try:
-            out.append({key: float(v) for key, v in r.items() if v not in (None, "")})
+            out.append({UNITS[key][0]: float(v) * UNITS[key][1] for key, v in r.items() if key in UNITS and v not in (None, "")})
         except ValueError:
             fail(f"{path}: data row {k}: every field must be a number")
     return out
@@ -69,15 +78,23 @@ def main(argv):
         rows.sort(key=lambda r: r["slip"])
         label = j["source"] + (f" ({j['soil']['name']})" if "soil" in j else "")
         s = [r["slip"] for r in rows]
-        ax1.errorbar(s, [r["dp_N"] for r in rows], yerr=[r["dp_se_N"] for r in rows], marker="o", label=label)
+        line = ax1.errorbar(s, [r["dp_N"] for r in rows], yerr=[r["dp_se_N"] for r in rows], marker="o", label=label)
+        colour = line[0].get_color()
         ax2.errorbar(s, [1e3 * r["sinkage_m"] for r in rows], yerr=[1e3 * r["sinkage_se_m"] for r in rows],
-                     marker="o", label=label)
+                     marker="o", color=colour, label=label)
+        # Points that are not steady (DEM: trend, Fz off the load, too few independent samples;
+        # classical: outside the model's validity) are drawn hollow over the filled marker.
+        bad = [r for r in rows if not r.get("valid", True)]
+        if bad:
+            for ax, key, k in ((ax1, "dp_N", 1.0), (ax2, "sinkage_m", 1e3)):
+                ax.plot([r["slip"] for r in bad], [k * r[key] for r in bad], "o", mfc="white", mec=colour, ms=8, zorder=5,
+                        label=label + ": not steady" if ax is ax1 else None)
     if measured:
-        s = [r["slip"] for r in measured]
-        ax1.errorbar(s, [r["dp_N"] for r in measured], yerr=[r.get("dp_sd_N", 0) for r in measured],
-                     fmt="ks", label="measured")
-        ax2.errorbar(s, [1e3 * r["sinkage_m"] for r in measured],
-                     yerr=[1e3 * r.get("sinkage_sd_m", 0) for r in measured], fmt="ks", label="measured")
+        for ax, key, sd, k in ((ax1, "dp_N", "dp_sd_N", 1.0), (ax2, "sinkage_m", "sinkage_sd_m", 1e3)):
+            pts = [r for r in measured if key in r]
+            if pts:
+                ax.errorbar([r["slip"] for r in pts], [k * r[key] for r in pts], yerr=[k * r.get(sd, 0) for r in pts],
+                            fmt="ks", label="measured")
     ax1.set_xlabel("slip i")
     ax1.set_ylabel("drawbar pull (N), > 0 pulls forward")
     ax2.set_xlabel("slip i")

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -70,12 +71,15 @@ TEST(SeriesStats, StandardErrorCoversTheTrueMeanOfCorrelatedSeries) {
     std::mt19937_64 rng(11 + static_cast<int>(10 * phi));
     auto make = [&](int) { return ar1(rng, 400, phi, 3.0); };
     const double c = coverage(make, 3.0, 3000);
+    std::printf("[coverage] AR(1) phi %.1f, n 400: %.3f\n", phi, c);  // docs/statistics.md quotes these
     EXPECT_GE(c, 0.925) << "phi " << phi;
     EXPECT_LE(c, 0.975) << "phi " << phi;
     if (phi >= 0.5) {
       std::mt19937_64 rng2(99);
       auto make2 = [&](int) { return ar1(rng2, 400, phi, 3.0); };
-      EXPECT_LT(coverage(make2, 3.0, 3000, true), 0.85) << "the naive SE should under-cover at phi " << phi;
+      const double cn = coverage(make2, 3.0, 3000, true);
+      std::printf("[coverage] AR(1) phi %.1f, n 400, naive sd/sqrt(n): %.3f\n", phi, cn);
+      EXPECT_LT(cn, 0.85) << "the naive SE should under-cover at phi " << phi;
     }
   }
 }
@@ -87,6 +91,7 @@ TEST(SeriesStats, ShortWindowsOfTheRigsLengthStillCoverWithTheTInterval) {
   std::mt19937_64 rng(5);
   auto make = [&](int) { return ar1(rng, 45, 0.5, -2.0); };
   const double c = coverage(make, -2.0, 4000);
+  std::printf("[coverage] AR(1) phi 0.5, n 45: %.3f\n", c);
   EXPECT_GE(c, 0.90);
   EXPECT_LE(c, 0.98);
 }
@@ -119,6 +124,7 @@ TEST(SeriesStats, BounceOfKnownPeriodIsFoundAndWholePeriodMeansCover) {
     return y;
   };
   const double c = coverage(whole, mu, 3000);
+  std::printf("[coverage] sinusoid (P 9.4, A 2 sd) + noise, n 120, whole periods: %.3f; period found %d/200\n", c, found);
   EXPECT_GE(c, 0.93);
   // White noise alone shows no period.
   int none = 0;
@@ -154,6 +160,8 @@ TEST(SeriesStats, TrendTestHoldsItsFalseAlarmRateOnCorrelatedNoise) {
     }
     naive += std::abs(t.slope / std::sqrt(ss / (n - 2) / sxx)) > 1.96;
   }
+  std::printf("[coverage] trend test on AR(1) 0.8, n 300: false alarms %.3f (plain OLS %.3f)\n",
+              static_cast<double>(alarms) / trials, static_cast<double>(naive) / trials);
   EXPECT_LE(alarms, 0.09 * trials);
   EXPECT_GE(alarms, 0.02 * trials);
   EXPECT_GT(naive, 0.25 * trials);

@@ -150,6 +150,6 @@ expect_sweep_error(bad4 "base: wheel.yaml\nslips: [0.2, 1.4]\n" "bad4.yaml: fiel
 file(WRITE ${WORK}/bad.csv "# wheel: w\n# load_N: 20\n# soil: s\n# source: t\nslip,dp_N,dp_sd_N,sinkage_m\n0.1,1,1,0.01\n")
 file(WRITE ${WORK}/bad5.yaml "base: wheel.yaml\nmeasured: bad.csv\npackings: [0.6]\nfrictions: [0.5]\n")
 execute_process(COMMAND ${CMD} calibrate ${WORK}/bad5.yaml RESULT_VARIABLE rc ERROR_VARIABLE err)
-if(rc EQUAL 0 OR NOT err MATCHES "bad.csv: line 5: column sinkage_sd_m or sinkage_sd_mm is missing")
+if(rc EQUAL 0 OR NOT err MATCHES "bad.csv: line 5: sinkage needs both its value column sinkage_m .or sinkage_mm. and its spread")
   message(FATAL_ERROR "bad measured data not named: ${err}")
 endif()

@@ -13,6 +13,8 @@
 #include <sstream>
 #include <thread>
 
+#include <Eigen/Dense>
+
 #include "bed/bedfile.hpp"
 #include "bed/triaxial.hpp"
 #include "studies/bed_study.hpp"
@@ -109,29 +111,105 @@ bed::TriaxialSpec triaxialOf(const WheelRunConfig& c, const DiagnoseConfig& d, c
   return s;
 }
 
-/// Pair metrics of a baseline (b) and a candidate (c) against the data (m), in a fixed order, so
-/// the observed values and every bootstrap draw go through the same code.
-struct PairInput {
-  std::vector<double> slip, m_dp, m_sk, b_dp, b_sk, c_dp, c_sk, s2_dp_b, s2_sk_b, s2_dp_c, s2_sk_c;
-  bool use_dp = true, use_sk = true;  ///< the quantities the data have
+/// The quantities a residual can have, in this order: DP [N], sinkage [m], torque [N m].
+using V3 = Eigen::Vector3d;
+using M3 = Eigen::Matrix3d;
+struct Use {
+  bool q[3] = {true, true, false};
+  int n() const { return q[0] + q[1] + q[2]; }
 };
-std::vector<double> pairMetrics(const PairInput& p, const std::vector<double>& mdp, const std::vector<double>& msk,
-                                const std::vector<double>& bdp, const std::vector<double>& bsk,
-                                const std::vector<double>& cdp, const std::vector<double>& csk) {
+Use useOf(const MeasuredData& m) { return Use{{m.has_dp, m.has_sinkage, m.has_torque}}; }
+V3 measOf(const MeasuredPoint& q) { return V3(q.dp_N, q.sinkage_m, q.torque_Nm); }
+/// The measured mean's uncertainty (spread / sqrt(runs)) per quantity.
+V3 measSeOf(const MeasuredData& m, const MeasuredPoint& q) {
+  return V3(m.se(q.dp_sd_N), m.se(q.sinkage_sd_m), m.se(q.torque_sd_Nm));
+}
+double entry(const std::vector<double>& v, std::size_t i) { return i < v.size() ? v[i] : 0.0; }
+V3 predOf(const Prediction& p, std::size_t i) { return V3(p.dp_N[i], p.sink_m[i], entry(p.tq_Nm, i)); }
+/// Covariance of the prediction's mean at point i (its realisation noise): variances and, where the
+/// realisations measured them, the correlations between the quantities.
+M3 covOf(const Prediction& p, std::size_t i) {
+  M3 c = M3::Zero();
+  c(0, 0) = p.var_dp[i], c(1, 1) = p.var_sink[i], c(2, 2) = entry(p.var_tq, i);
+  c(0, 1) = c(1, 0) = entry(p.cov_dp_sink, i);
+  c(0, 2) = c(2, 0) = entry(p.cov_dp_tq, i);
+  c(1, 2) = c(2, 1) = entry(p.cov_sink_tq, i);
+  return c;
+}
+/// The inverse of S = diag(se^2) + cov over the quantities in use, embedded in a 3x3 matrix with
+/// zeros for the rest: chi2 of a residual r is then r' W r.
+M3 weightOf(const V3& se, const M3& cov, const Use& u) {
+  int idx[3], k = 0;
+  for (int q = 0; q < 3; ++q)
+    if (u.q[q]) idx[k++] = q;
+  M3 W = M3::Zero();
+  if (k == 0) return W;
+  Eigen::MatrixXd S(k, k);
+  for (int a = 0; a < k; ++a)
+    for (int b = 0; b < k; ++b) S(a, b) = cov(idx[a], idx[b]) + (a == b ? se(idx[a]) * se(idx[a]) : 0.0);
+  const Eigen::MatrixXd Si = S.inverse();
+  for (int a = 0; a < k; ++a)
+    for (int b = 0; b < k; ++b) W(idx[a], idx[b]) = Si(a, b);
+  return W;
+}
+/// A lower-triangular L with L L' = cov (used block; zero elsewhere): draws of correlated noise.
+M3 choleskyOf(const M3& cov) {
+  M3 c = cov;
+  for (int q = 0; q < 3; ++q)
+    if (!(c(q, q) > 0)) c.row(q).setZero(), c.col(q).setZero(), c(q, q) = 0;
+  Eigen::LDLT<M3> ldlt(c);
+  M3 L = ldlt.matrixL();
+  const V3 d = ldlt.vectorD().cwiseMax(0.0).cwiseSqrt();
+  return ldlt.transpositionsP().transpose() * L * d.asDiagonal();
+}
+V3 gauss3(SeededGauss& g) {
+  const double a = g(), b = g(), c = g();
+  return V3(a, b, c);
+}
+/// A chi-square variate with `dof` degrees of freedom over dof (the relative scatter of a variance
+/// estimated with that many degrees of freedom); 1 for dof <= 0 (taken as known).
+double chi2Ratio(SeededGauss& g, int dof) {
+  if (dof <= 0) return 1;
+  if (dof > 200) return std::max(1e-6, 1 + std::sqrt(2.0 / dof) * g());
+  double s = 0;
+  for (int k = 0; k < dof; ++k) {
+    const double z = g();
+    s += z * z;
+  }
+  return std::max(1e-6, s / dof);
+}
+int regimeIndex(double s) { return regimeOf(s) == "low" ? 0 : regimeOf(s) == "intermediate" ? 1 : 2; }
+
+/// Pair metrics of a baseline (b) and a candidate (c) against the data (m), in a fixed order, so
+/// the observed values and every bootstrap draw go through the same code. Each model's residual
+/// is weighted by its own W (the data's uncertainty plus that model's realisation noise).
+struct PairPoint {
+  double slip;
+  int regime;
+  V3 m, mse, b, c;
+  M3 Wb, Wc, Lb, Lc;
+};
+struct PairInput {
+  std::vector<PairPoint> pts;
+  Use use;
+};
+std::vector<double> pairMetrics(const PairInput& p, const std::vector<V3>& m, const std::vector<V3>& b,
+                                const std::vector<V3>& c) {
   std::vector<double> out(kOverall + 18, 0.0);
   double sdb = 0, sdc = 0, ssb = 0, ssc = 0, xb = 0, xc = 0;
   double rsdb[3] = {0}, rsdc[3] = {0}, rssb[3] = {0}, rssc[3] = {0}, rxb[3] = {0}, rxc[3] = {0};
   int rn[3] = {0};
-  const std::size_t n = p.slip.size();
+  const std::size_t n = p.pts.size();
   for (std::size_t i = 0; i < n; ++i) {
-    // A quantity the data lack has no residual (its columns hold zeros and stay out of chi2).
-    const double eb = p.use_dp ? bdp[i] - mdp[i] : 0, ec = p.use_dp ? cdp[i] - mdp[i] : 0;
-    const double kb = p.use_sk ? bsk[i] - msk[i] : 0, kc = p.use_sk ? csk[i] - msk[i] : 0;
-    const double chib = (p.use_dp ? eb * eb / p.s2_dp_b[i] : 0) + (p.use_sk ? kb * kb / p.s2_sk_b[i] : 0);
-    const double chic = (p.use_dp ? ec * ec / p.s2_dp_c[i] : 0) + (p.use_sk ? kc * kc / p.s2_sk_c[i] : 0);
-    sdb += eb * eb, sdc += ec * ec, ssb += kb * kb, ssc += kc * kc, xb += chib, xc += chic;
-    const int r = regimeOf(p.slip[i]) == "low" ? 0 : regimeOf(p.slip[i]) == "intermediate" ? 1 : 2;
-    rsdb[r] += eb * eb, rsdc[r] += ec * ec, rssb[r] += kb * kb, rssc[r] += kc * kc, rxb[r] += chib, rxc[r] += chic;
+    const PairPoint& q = p.pts[i];
+    const V3 eb = b[i] - m[i], ec = c[i] - m[i];
+    const double chib = eb.dot(q.Wb * eb), chic = ec.dot(q.Wc * ec);
+    // RMSE of the quantities the data have (a quantity the data lack has no residual).
+    const double eb0 = p.use.q[0] ? eb(0) : 0, ec0 = p.use.q[0] ? ec(0) : 0;
+    const double kb = p.use.q[1] ? eb(1) : 0, kc = p.use.q[1] ? ec(1) : 0;
+    sdb += eb0 * eb0, sdc += ec0 * ec0, ssb += kb * kb, ssc += kc * kc, xb += chib, xc += chic;
+    const int r = q.regime;
+    rsdb[r] += eb0 * eb0, rsdc[r] += ec0 * ec0, rssb[r] += kb * kb, rssc[r] += kc * kc, rxb[r] += chib, rxc[r] += chic;
     ++rn[r];
   }
   if (n == 0) return out;
@@ -152,25 +230,23 @@ std::vector<double> pairMetrics(const PairInput& p, const std::vector<double>& m
 }
 
 /// Observed metrics and their parametric-bootstrap standard deviations: the data redrawn within
-/// their spread, both predictions within their realisation noise (seeded: reproducible).
-void bootstrap(const PairInput& p, const std::vector<double>& sd_m_dp, const std::vector<double>& sd_m_sk,
-               std::vector<double>& value, std::vector<double>& sd) {
-  value = pairMetrics(p, p.m_dp, p.m_sk, p.b_dp, p.b_sk, p.c_dp, p.c_sk);
+/// their uncertainty, both predictions within their (correlated) realisation noise; seeded.
+void bootstrap(const PairInput& p, std::uint64_t seed, std::vector<double>& value, std::vector<double>& sd) {
+  const std::size_t n = p.pts.size();
+  std::vector<V3> m(n), b(n), c(n);
+  for (std::size_t i = 0; i < n; ++i) m[i] = p.pts[i].m, b[i] = p.pts[i].b, c[i] = p.pts[i].c;
+  value = pairMetrics(p, m, b, c);
   const int draws = 2000;
   std::vector<double> s1(value.size(), 0.0), s2(value.size(), 0.0);
-  SeededGauss g(0x5eed2015);
-  const std::size_t n = p.slip.size();
-  std::vector<double> mdp(n), msk(n), bdp(n), bsk(n), cdp(n), csk(n);
+  SeededGauss g(seed);
   for (int k = 0; k < draws; ++k) {
     for (std::size_t i = 0; i < n; ++i) {
-      mdp[i] = p.m_dp[i] + sd_m_dp[i] * g(), msk[i] = p.m_sk[i] + sd_m_sk[i] * g();
-      // realisation noise of each prediction: its variance is the part of sigma^2 beyond the data's
-      bdp[i] = p.b_dp[i] + std::sqrt(std::max(0.0, p.s2_dp_b[i] - sd_m_dp[i] * sd_m_dp[i])) * g();
-      bsk[i] = p.b_sk[i] + std::sqrt(std::max(0.0, p.s2_sk_b[i] - sd_m_sk[i] * sd_m_sk[i])) * g();
-      cdp[i] = p.c_dp[i] + std::sqrt(std::max(0.0, p.s2_dp_c[i] - sd_m_dp[i] * sd_m_dp[i])) * g();
-      csk[i] = p.c_sk[i] + std::sqrt(std::max(0.0, p.s2_sk_c[i] - sd_m_sk[i] * sd_m_sk[i])) * g();
+      const PairPoint& q = p.pts[i];
+      m[i] = q.m + q.mse.cwiseProduct(gauss3(g));
+      b[i] = q.b + q.Lb * gauss3(g);
+      c[i] = q.c + q.Lc * gauss3(g);
     }
-    const auto v = pairMetrics(p, mdp, msk, bdp, bsk, cdp, csk);
+    const auto v = pairMetrics(p, m, b, c);
     for (std::size_t j = 0; j < v.size(); ++j) s1[j] += v[j], s2[j] += v[j] * v[j];
   }
   sd.assign(value.size(), 0.0);
@@ -205,21 +281,23 @@ double chi2Survival(double x, int k) {
 
 Score scoreOf(const Prediction& p, const MeasuredData& m, const std::vector<double>& slips) {
   Score s;
-  double sdp = 0, ssk = 0, rdp = 0, rsk = 0;
+  const Use u = useOf(m);
+  double sdp = 0, ssk = 0, stq = 0, rdp = 0, rsk = 0, rtq = 0;
   int np = 0;
   for (std::size_t i = 0; i < p.slip.size(); ++i) {
     const MeasuredPoint* q = m.at(p.slip[i]);
     if (!q || (!slips.empty() && !contains(slips, p.slip[i]))) continue;
-    const double edp = p.dp_N[i] - q->dp_N, esk = p.sink_m[i] - q->sinkage_m;
-    const double sdp_m = m.se(q->dp_sd_N), ssk_m = m.se(q->sinkage_sd_m);  // the measured mean's uncertainty
-    if (m.has_dp) s.chi2 += edp * edp / (sdp_m * sdp_m + p.var_dp[i]), sdp += edp * edp, rdp += edp;
-    if (m.has_sinkage) s.chi2 += esk * esk / (ssk_m * ssk_m + p.var_sink[i]), ssk += esk * esk, rsk += esk;
+    const V3 e = predOf(p, i) - measOf(*q);
+    s.chi2 += e.dot(weightOf(measSeOf(m, *q), covOf(p, i), u) * e);
+    if (u.q[0]) sdp += e(0) * e(0), rdp += e(0);
+    if (u.q[1]) ssk += e(1) * e(1), rsk += e(1);
+    if (u.q[2]) stq += e(2) * e(2), rtq += e(2);
     ++np;
   }
-  s.n = (m.has_dp + m.has_sinkage) * np;
+  s.n = u.n() * np;
   if (np > 0) {
-    s.rmse_dp_N = std::sqrt(sdp / np), s.rmse_sinkage_m = std::sqrt(ssk / np);
-    s.mean_dp_resid_N = rdp / np, s.mean_sink_resid_m = rsk / np;
+    s.rmse_dp_N = std::sqrt(sdp / np), s.rmse_sinkage_m = std::sqrt(ssk / np), s.rmse_torque_Nm = std::sqrt(stq / np);
+    s.mean_dp_resid_N = rdp / np, s.mean_sink_resid_m = rsk / np, s.mean_torque_resid_Nm = rtq / np;
   }
   return s;
 }
@@ -299,7 +377,7 @@ DiagnoseConfig loadDiagnoseConfig(const std::string& measured, const std::string
     return c;
   }
   const Reader r = Reader::load(plan);
-  r.onlyKeys({"fit_slips", "replicates", "replicate_by", "candidate_replicates", "candidates", "candidates_if_fits", "triaxial", "p_value", "min_aic_gain", "runs_dir", "output", "jobs",
+  r.onlyKeys({"fit_slips", "replicates", "replicate_by", "candidate_replicates", "candidates", "candidates_if_fits", "triaxial", "p_value", "min_aic_gain", "seed", "runs_dir", "output", "jobs",
               "threads"});
   if (r.has("fit_slips")) {
     c.fit_slips = r.numbers("fit_slips", -0.999, 1, "(slip)");
@@ -368,59 +446,138 @@ DiagnoseConfig loadDiagnoseConfig(const std::string& measured, const std::string
   }
   c.p_value = r.number("p_value", 1e-6, 0.5, "(probability)", c.p_value);
   c.min_aic_gain = r.number("min_aic_gain", 0, 1e3, "(chi2 units)", c.min_aic_gain);
+  c.seed = static_cast<std::uint64_t>(r.number("seed", 0, 9.0e15, "(integer)", static_cast<double>(c.seed)));
   if (r.has("runs_dir")) c.runs_dir = relativeTo(plan, r.text("runs_dir"));
   readFarmKeys(r, plan, c.out_dir, c.jobs, c.threads);
   return c;
 }
 
+namespace {
+
+/// p-value of `chi2_obs` under "the model is right", by parametric bootstrap: residuals drawn from
+/// the data's uncertainty and the prediction's (correlated) noise, and both variances redrawn with
+/// the degrees of freedom they were estimated with (the data's spreads: runs - 1 per row; the
+/// prediction's realisation variance: its realisations' pooled dof), so an estimated variance is
+/// not treated as known. With every variance known it is the chi-square tail.
+double bootstrapP(const Prediction& p, const MeasuredData& m, const std::vector<double>& slips, double chi2_obs,
+                  std::uint64_t seed, int draws = 4000) {
+  const Use u = useOf(m);
+  struct Pt {
+    V3 mse;
+    M3 cov, L;
+  };
+  std::vector<Pt> pts;
+  for (std::size_t i = 0; i < p.slip.size(); ++i) {
+    const MeasuredPoint* q = m.at(p.slip[i]);
+    if (!q || (!slips.empty() && !contains(slips, p.slip[i]))) continue;
+    Pt t;
+    t.mse = measSeOf(m, *q), t.cov = covOf(p, i);
+    M3 total = t.cov;
+    for (int k = 0; k < 3; ++k) total(k, k) += t.mse(k) * t.mse(k);
+    t.L = choleskyOf(total);
+    pts.push_back(t);
+  }
+  if (pts.empty()) return 1;
+  const int dof_m = m.runs >= 2 ? m.runs - 1 : 0;
+  SeededGauss g(seed);
+  int hit = 0;
+  for (int k = 0; k < draws; ++k) {
+    const double fp = chi2Ratio(g, p.dof);  // one pooled estimate for the whole prediction
+    double x = 0;
+    for (const Pt& t : pts) {
+      const V3 r = t.L * gauss3(g);
+      V3 se = t.mse;
+      for (int q = 0; q < 3; ++q) se(q) *= std::sqrt(chi2Ratio(g, dof_m));
+      x += r.dot(weightOf(se, t.cov * fp, u) * r);
+    }
+    hit += x >= chi2_obs;
+  }
+  return (1.0 + hit) / (draws + 1.0);
+}
+
+/// Weights and noise factors of a prediction at the slips of `base` it shares (index into base).
+struct ModelPts {
+  std::vector<int> j;  ///< index into the model's own slips, per base slip (-1: absent)
+  std::vector<V3> mean;
+  std::vector<M3> W, L;
+};
+ModelPts modelPts(const Prediction& base, const Prediction& p, const MeasuredData& m) {
+  ModelPts M;
+  const Use u = useOf(m);
+  for (std::size_t i = 0; i < base.slip.size(); ++i) {
+    const auto it = std::find_if(p.slip.begin(), p.slip.end(), [&](double x) { return near(x, base.slip[i]); });
+    const MeasuredPoint* q = m.at(base.slip[i]);
+    if (it == p.slip.end() || !q) {
+      M.j.push_back(-1), M.mean.push_back(V3::Zero()), M.W.push_back(M3::Zero()), M.L.push_back(M3::Zero());
+      continue;
+    }
+    const std::size_t j = it - p.slip.begin();
+    M.j.push_back(static_cast<int>(j)), M.mean.push_back(predOf(p, j));
+    M.W.push_back(weightOf(measSeOf(m, *q), covOf(p, j), u)), M.L.push_back(choleskyOf(covOf(p, j)));
+  }
+  return M;
+}
+
+}  // namespace
+
+double chi2Quantile(double p_upper, int k) {
+  if (k <= 0) return 0;
+  double lo = 0, hi = std::max(10.0, 4.0 * k);
+  while (chi2Survival(hi, k) > p_upper) hi *= 2;
+  for (int i = 0; i < 200 && hi - lo > 1e-10 * hi; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (chi2Survival(mid, k) > p_upper ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 Decision decide(const MeasuredData& meas, const Prediction& base, bool base_complete, const std::vector<double>& slips,
                 const std::vector<double>& fit, const std::vector<double>& held, const std::vector<CandidateInput>& cands,
-                double p_value, double min_aic_gain) {
+                double p_value, double min_aic_gain, std::uint64_t seed) {
   Decision D;
   Score &b_all = D.b_all, &b_fit = D.b_fit, &b_held = D.b_held;
   b_all = scoreOf(base, meas, {}), b_fit = scoreOf(base, meas, fit), b_held = scoreOf(base, meas, held);
-  D.p_base = chi2Survival(b_all.chi2, b_all.n);
+  D.p_chi2 = chi2Survival(b_all.chi2, b_all.n);
+  D.p_base = bootstrapP(base, meas, {}, b_all.chi2, seed);
   D.fits = base_complete && D.p_base > p_value;
   const bool fits = D.fits;
   // Where the misfit is: the regime with the largest share of the baseline's chi2.
   double* rchi = D.regime_chi2;
   std::vector<double>* rs = D.regime_slips;
-  for (double s : slips) rs[regimeOf(s) == "low" ? 0 : regimeOf(s) == "intermediate" ? 1 : 2].push_back(s);
+  for (double s : slips) rs[regimeIndex(s)].push_back(s);
   int& worst = D.worst;
   for (int r = 0; r < 3; ++r) {
     if (rs[r].empty()) continue;
     rchi[r] = scoreOf(base, meas, rs[r]).chi2;
     if (worst < 0 || rchi[r] > rchi[worst]) worst = r;
   }
+  const Use use = useOf(meas);
+  const ModelPts B = modelPts(base, base, meas);
+  // The smallest uniform shift of each measured quantity that would, on average, lift chi2 to
+  // the p_value threshold: E[chi2] = n + delta^2 sum_i W_i(q, q).
+  {
+    const double crit = chi2Quantile(p_value, b_all.n);
+    for (int q = 0; q < 3; ++q) {
+      double w = 0;
+      for (std::size_t i = 0; i < B.j.size(); ++i) w += B.W[i](q, q);
+      D.detectable[q] = use.q[q] && w > 0 ? std::sqrt(std::max(0.0, crit - b_all.n) / w) : 0.0;
+    }
+  }
 
-  // Pair inputs of baseline and a prediction on the slips both have.
-  auto pairOf = [&](const Prediction& cp, std::vector<double>& sd_dp, std::vector<double>& sd_sk) {
+  // Pair inputs of the baseline and a prediction on the slips both have.
+  auto pairOf = [&](const Prediction& cp) {
     PairInput P;
-    P.use_dp = meas.has_dp, P.use_sk = meas.has_sinkage;
-    sd_dp.clear(), sd_sk.clear();
+    P.use = use;
+    const ModelPts C = modelPts(base, cp, meas);
     for (std::size_t i = 0; i < base.slip.size(); ++i) {
-      const double s = base.slip[i];
-      const auto it = std::find_if(cp.slip.begin(), cp.slip.end(), [&](double x) { return near(x, s); });
-      if (it == cp.slip.end()) continue;
-      const std::size_t j = it - cp.slip.begin();
-      const MeasuredPoint& q = at(meas, s);
-      P.slip.push_back(s), P.m_dp.push_back(q.dp_N), P.m_sk.push_back(q.sinkage_m);
-      P.b_dp.push_back(base.dp_N[i]), P.b_sk.push_back(base.sink_m[i]);
-      P.c_dp.push_back(cp.dp_N[j]), P.c_sk.push_back(cp.sink_m[j]);
-      const double se_dp = meas.se(q.dp_sd_N), se_sk = meas.se(q.sinkage_sd_m);
-      const double m2dp = se_dp * se_dp, m2sk = se_sk * se_sk;
-      P.s2_dp_b.push_back(m2dp + base.var_dp[i]), P.s2_sk_b.push_back(m2sk + base.var_sink[i]);
-      P.s2_dp_c.push_back(m2dp + cp.var_dp[j]), P.s2_sk_c.push_back(m2sk + cp.var_sink[j]);
-      sd_dp.push_back(se_dp), sd_sk.push_back(se_sk);
+      if (C.j[i] < 0 || B.j[i] < 0) continue;
+      const MeasuredPoint& q = at(meas, base.slip[i]);
+      P.pts.push_back({base.slip[i], regimeIndex(base.slip[i]), measOf(q), measSeOf(meas, q), B.mean[i], C.mean[i],
+                       B.W[i], C.W[i], B.L[i], C.L[i]});
     }
     return P;
   };
-  std::vector<double>&base_metric = D.base_metric, &base_sd = D.base_sd;
-  {
-    std::vector<double> a, b2;
-    const PairInput P = pairOf(base, a, b2);
-    bootstrap(P, a, b2, base_metric, base_sd);
-  }
+  bootstrap(pairOf(base), seed + 1, D.base_metric, D.base_sd);
 
   // Candidates: the level that fits the fit slips best, then scored everywhere.
   std::vector<CandidateScore>& scores = D.scores;
@@ -436,23 +593,86 @@ Decision decide(const MeasuredData& meas, const Prediction& base, bool base_comp
       if (done && x < best) best = x, S.best_level = static_cast<int>(j), S.pred = cands[k].levels[j];
     }
     S.complete = S.best_level >= 0;
+    if (!S.complete) continue;
+    S.fit = scoreOf(S.pred, meas, fit), S.held = scoreOf(S.pred, meas, held), S.all = scoreOf(S.pred, meas, {});
+    S.aic_gain = aic_base - (S.all.chi2 + 2 * cands[k].parameters);
+    bootstrap(pairOf(S.pred), seed + 2 + k, S.metric, S.metric_sd);
+    S.where_ok = worst < 0 || S.metric[kOverall + 6 * worst + 5] < S.metric[kOverall + 6 * worst + 4];
+  }
+
+  // Selection: the best AIC gain that the same candidates would reach if none had any effect.
+  // Each inert candidate level is the baseline's mean plus that level's own realisation noise,
+  // the baseline is redrawn within its own, each inert candidate keeps its best level on the fit
+  // slips (as the real ones do), and the best of them is recorded: the best of k is biased upward,
+  // and a named cause must beat what that bias alone reaches 95 % of the time.
+  {
+    std::vector<std::vector<ModelPts>> lv(cands.size());
+    bool any = false;
+    for (std::size_t k = 0; k < cands.size(); ++k)
+      if (scores[k].complete)
+        for (std::size_t j = 0; j < cands[k].levels.size(); ++j)
+          if (cands[k].complete[j]) lv[k].push_back(modelPts(base, cands[k].levels[j], meas)), any = true;
+    if (any) {
+      SeededGauss g(seed + 1000);
+      const int draws = 1000;
+      std::vector<double> best(draws);
+      std::vector<V3> m(B.j.size());
+      std::vector<char> in_fit(B.j.size());
+      for (std::size_t i = 0; i < B.j.size(); ++i) {
+        in_fit[i] = contains(fit, base.slip[i]);
+        if (const MeasuredPoint* q = meas.at(base.slip[i])) m[i] = measOf(*q);
+      }
+      for (int d = 0; d < draws; ++d) {
+        double chib = 0;
+        for (std::size_t i = 0; i < B.j.size(); ++i)
+          if (B.j[i] >= 0) {
+            const V3 e = B.mean[i] + B.L[i] * gauss3(g) - m[i];
+            chib += e.dot(B.W[i] * e);
+          }
+        double top = -std::numeric_limits<double>::infinity();
+        for (std::size_t k = 0; k < cands.size(); ++k) {
+          if (lv[k].empty()) continue;
+          double fit_best = std::numeric_limits<double>::infinity(), all_best = 0;
+          for (const ModelPts& C : lv[k]) {
+            double xf = 0, xa = 0;
+            for (std::size_t i = 0; i < B.j.size(); ++i)
+              if (C.j[i] >= 0 && B.j[i] >= 0) {
+                const V3 e = B.mean[i] + C.L[i] * gauss3(g) - m[i];
+                const double x = e.dot(C.W[i] * e);
+                xa += x, xf += in_fit[i] ? x : 0;
+              }
+            if (xf < fit_best) fit_best = xf, all_best = xa;
+          }
+          top = std::max(top, chib - all_best - 2 * cands[k].parameters);
+        }
+        best[d] = top;
+      }
+      double s1 = 0, s2 = 0;
+      for (double x : best) s1 += x, s2 += x * x;
+      D.null_gain_mean = s1 / draws;
+      D.null_gain_sd = std::sqrt(std::max(0.0, s2 / draws - D.null_gain_mean * D.null_gain_mean));
+      std::sort(best.begin(), best.end());
+      D.null_gain_q95 = best[static_cast<std::size_t>(0.95 * (draws - 1))];
+    }
+  }
+
+  for (std::size_t k = 0; k < cands.size(); ++k) {
+    auto& S = scores[k];
     if (!S.complete) {
       S.why = cands[k].not_run.empty() ? "its runs did not finish" + cands[k].incomplete_note : cands[k].not_run;
       continue;
     }
-    S.fit = scoreOf(S.pred, meas, fit), S.held = scoreOf(S.pred, meas, held), S.all = scoreOf(S.pred, meas, {});
-    S.aic_gain = aic_base - (S.all.chi2 + 2 * cands[k].parameters);
-    std::vector<double> a, b2;
-    const PairInput P = pairOf(S.pred, a, b2);
-    bootstrap(P, a, b2, S.metric, S.metric_sd);
-    S.where_ok = worst < 0 || S.metric[kOverall + 6 * worst + 5] < S.metric[kOverall + 6 * worst + 4];
     const bool held_ok = held.empty() || S.held.chi2 <= b_held.chi2;
     const bool real = S.metric[GAIN] > 2 * S.metric_sd[GAIN];
-    S.warranted = !fits && S.aic_gain >= min_aic_gain && real && held_ok && S.where_ok;
+    S.beats_null = S.aic_gain > D.null_gain_q95;
+    S.warranted = !fits && S.aic_gain >= min_aic_gain && S.beats_null && real && held_ok && S.where_ok;
     if (fits)
       S.why = "not needed: the baseline fits within noise";
     else if (S.aic_gain < min_aic_gain)
       S.why = "AIC gain " + fmt("%.1f", S.aic_gain) + " < " + fmt("%.1f", min_aic_gain);
+    else if (!S.beats_null)
+      S.why = "AIC gain " + fmt("%.1f", S.aic_gain) + " within what the best of the candidates would reach with no effect (95 %: " +
+              fmt("%.1f", D.null_gain_q95) + ")";
     else if (!real)
       S.why = "gain " + fmt("%.2f", S.metric[GAIN]) + " within twice its sd " + fmt("%.2f", S.metric_sd[GAIN]);
     else if (!held_ok)
@@ -465,15 +685,114 @@ Decision decide(const MeasuredData& meas, const Prediction& base, bool base_comp
   int& cause = D.cause;
   for (std::size_t k = 0; k < cands.size(); ++k)
     if (scores[k].warranted && (cause < 0 || scores[k].aic_gain > scores[cause].aic_gain)) cause = static_cast<int>(k);
+  // Ambiguity: another warranted candidate whose AIC gain is within twice the bootstrap sd of the
+  // difference (the data redrawn, both candidates within their noise; the baseline cancels).
+  if (cause >= 0) {
+    for (std::size_t k = 0; k < cands.size(); ++k)
+      if (static_cast<int>(k) != cause && scores[k].warranted &&
+          (D.runner_up < 0 || scores[k].aic_gain > scores[D.runner_up].aic_gain))
+        D.runner_up = static_cast<int>(k);
+    if (D.runner_up >= 0) {
+      const int k1 = cause, k2 = D.runner_up;
+      const ModelPts C1 = modelPts(base, scores[k1].pred, meas), C2 = modelPts(base, scores[k2].pred, meas);
+      SeededGauss g(seed + 2000);
+      const int draws = 2000;
+      double s1 = 0, s2 = 0;
+      for (int d = 0; d < draws; ++d) {
+        double x = 0;
+        for (std::size_t i = 0; i < B.j.size(); ++i) {
+          if (C1.j[i] < 0 || C2.j[i] < 0) continue;
+          const MeasuredPoint& q = at(meas, base.slip[i]);
+          const V3 mm = measOf(q) + measSeOf(meas, q).cwiseProduct(gauss3(g));
+          const V3 e1 = C1.mean[i] + C1.L[i] * gauss3(g) - mm, e2 = C2.mean[i] + C2.L[i] * gauss3(g) - mm;
+          x += e2.dot(C2.W[i] * e2) - e1.dot(C1.W[i] * e1);
+        }
+        x += 2.0 * (cands[k2].parameters - cands[k1].parameters);
+        s1 += x, s2 += x * x;
+      }
+      D.gain_difference = scores[k1].aic_gain - scores[k2].aic_gain;
+      D.gain_difference_sd = std::sqrt(std::max(0.0, s2 / draws - (s1 / draws) * (s1 / draws)));
+      D.ambiguous = D.gain_difference < 2 * D.gain_difference_sd;
+      // What would separate them: the quantity and slip where their predictions differ most for
+      // their noise (and the data's uncertainty, where the data have that quantity) -- torque too,
+      // which every run predicts even where the data lack it.
+      const char* qn[3] = {"DP", "sinkage", "torque"};
+      const char* qu[3] = {"N", "mm", "N m"};
+      const double qs[3] = {1, 1e3, 1};
+      double zbest = 0;
+      int qb = -1;
+      std::size_t ib = 0;
+      const Prediction &P1 = scores[k1].pred, &P2 = scores[k2].pred;
+      for (std::size_t i = 0; i < P1.slip.size(); ++i) {
+        const auto it = std::find_if(P2.slip.begin(), P2.slip.end(), [&](double x) { return near(x, P1.slip[i]); });
+        if (it == P2.slip.end()) continue;
+        const std::size_t j = it - P2.slip.begin();
+        const V3 a = predOf(P1, i), b = predOf(P2, j);
+        const M3 ca = covOf(P1, i), cb = covOf(P2, j);
+        const MeasuredPoint* q = meas.at(P1.slip[i]);
+        for (int k = 0; k < 3; ++k) {
+          const double se = q && use.q[k] ? measSeOf(meas, *q)(k) : 0.0;
+          const double sd = std::sqrt(ca(k, k) + cb(k, k) + se * se);
+          if (sd > 0 && std::abs(a(k) - b(k)) / sd > zbest) zbest = std::abs(a(k) - b(k)) / sd, qb = k, ib = i;
+        }
+      }
+      char t[400];
+      if (qb >= 0 && zbest >= 2) {
+        const V3 a = predOf(P1, ib);
+        const auto j = std::find_if(P2.slip.begin(), P2.slip.end(), [&](double x) { return near(x, P1.slip[ib]); }) - P2.slip.begin();
+        const V3 b = predOf(P2, j);
+        std::snprintf(t, sizeof t, "%s at slip %.2f: %s predicts %.3g %s, %s %.3g %s (%.1f sd apart)%s", qn[qb], P1.slip[ib],
+                      cands[k1].name.c_str(), qs[qb] * a(qb), qu[qb], cands[k2].name.c_str(), qs[qb] * b(qb), qu[qb], zbest,
+                      use.q[qb] ? "" : "; these data do not have it: measure it");
+      } else {
+        std::snprintf(t, sizeof t,
+                      "no quantity at the measured slips separates them by 2 sd (largest %.1f sd): run another slip, or a "
+                      "triaxial or shear test of the soil",
+                      zbest);
+      }
+      D.separate = t;
+    }
+  }
   std::string& verdict = D.verdict;
-  if (!base_complete)
+  int promising = -1;  // a candidate that improves the fit but not beyond the selection bias or noise
+  for (std::size_t k = 0; k < cands.size(); ++k)
+    if (scores[k].complete && scores[k].aic_gain >= min_aic_gain && (promising < 0 || scores[k].aic_gain > scores[promising].aic_gain))
+      promising = static_cast<int>(k);
+  char t[700];
+  if (!base_complete) {
     verdict = "incomplete: some baseline runs failed; rerun to finish them";
-  else if (fits)
-    verdict = "no extension warranted: the baseline fits within the data's spread";
-  else if (cause < 0)
-    verdict = "unexplained: the baseline misfit is systematic, but no candidate extension explains it";
-  else
+  } else if (fits) {
+    std::snprintf(t, sizeof t,
+                  "no systematic discrepancy: the baseline fits within the data's spread (p = %.3g); the smallest uniform "
+                  "effect these data would show at p = %.2g:",
+                  D.p_base, p_value);
+    verdict = t;
+    const char* qn[3] = {"DP", "sinkage", "torque"};
+    const char* qu[3] = {"N", "mm", "N m"};
+    const double qs[3] = {1, 1e3, 1};
+    bool first = true;
+    for (int q = 0; q < 3; ++q)
+      if (use.q[q]) {
+        std::snprintf(t, sizeof t, "%s %s %.2g %s", first ? "" : ",", qn[q], qs[q] * D.detectable[q], qu[q]);
+        verdict += t, first = false;
+      }
+  } else if (cause >= 0 && D.ambiguous) {
+    std::snprintf(t, sizeof t,
+                  "ambiguous: %s or %s (AIC gains %.1f and %.1f, difference %.1f within twice its sd %.1f); to separate them: %s",
+                  cands[cause].name.c_str(), cands[D.runner_up].name.c_str(), scores[cause].aic_gain,
+                  scores[D.runner_up].aic_gain, D.gain_difference, D.gain_difference_sd, D.separate.c_str());
+    verdict = t;
+  } else if (cause >= 0) {
     verdict = "cause: " + cands[cause].name;
+  } else if (promising >= 0) {
+    std::snprintf(t, sizeof t,
+                  "insufficient evidence: the misfit is systematic and %s improves the fit (AIC gain %.1f), but not beyond "
+                  "chance (%s)",
+                  cands[promising].name.c_str(), scores[promising].aic_gain, scores[promising].why.c_str());
+    verdict = t;
+  } else {
+    verdict = "unexplained: the baseline misfit is systematic, but no candidate extension explains it";
+  }
   return D;
 }
 
@@ -488,56 +807,76 @@ const CaseResult* caseOf(const VariantResult& v, double s, double omega) {
 // own noise (a single realisation scatters by that much).
 struct RealisationRuns {
   Prediction base;
-  double v_dp = 0, v_sk = 0;                   ///< realisation variance of one run, pooled
-  int dof = 0;                                 ///< its degrees of freedom
-  std::vector<double> run_var_dp, run_var_sk;  ///< per slip of `base`
-  bool complete = false;                       ///< every measured slip has a mean
+  double v_dp = 0, v_sk = 0, v_tq = 0;  ///< realisation variance of one run, pooled
+  int dof = 0;                          ///< its degrees of freedom
+  bool complete = false;                ///< every measured slip has a mean
   int realisations = 0;
 };
 
-RealisationRuns realisationsOf(const std::vector<VariantResult>& res, const std::vector<int>& base_vars,
+RealisationRuns realisationsOf(const std::vector<VariantResult>& res, const std::vector<int>& vars,
                                const std::vector<double>& slips, double omega) {
   RealisationRuns R;
-  Prediction& base = R.base;
-  double ss_dp = 0, ss_sk = 0, se2_dp = 0, se2_sk = 0;
+  Prediction& P = R.base;
+  M3 ss = M3::Zero();  // pooled sums of squares and cross-products about each slip's mean (DP, sinkage, torque)
+  V3 se2 = V3::Zero();
   int& dof = R.dof;
   int nse = 0;
-  std::vector<double> slip_ss_dp, slip_ss_sk;  // per slip: sum of squares about the mean
+  std::vector<M3> slip_ss;
   std::vector<int> slip_n;
   for (double s : slips) {
     std::vector<const CaseResult*> ks;
-    for (int v : base_vars)
+    for (int v : vars)
       if (const auto* k = caseOf(res[v], s, omega)) ks.push_back(k);
     if (ks.empty()) continue;
-    double mdp = 0, msk = 0;
+    V3 mean = V3::Zero();
     bool steady = true;
     for (const auto* k : ks) {
-      mdp += k->summary.dp_N / ks.size(), msk += k->summary.sinkage_m / ks.size(), steady = steady && k->summary.steady;
-      se2_dp += k->summary.dp_se_N * k->summary.dp_se_N, se2_sk += k->summary.sinkage_se_m * k->summary.sinkage_se_m, ++nse;
+      const auto& S = k->summary;
+      mean += V3(S.dp_N, S.sinkage_m, S.torque_Nm) / static_cast<double>(ks.size());
+      steady = steady && S.steady;
+      se2 += V3(S.dp_se_N * S.dp_se_N, S.sinkage_se_m * S.sinkage_se_m, S.torque_se_Nm * S.torque_se_Nm), ++nse;
     }
-    double a = 0, b = 0;
-    for (const auto* k : ks) a += std::pow(k->summary.dp_N - mdp, 2), b += std::pow(k->summary.sinkage_m - msk, 2);
-    ss_dp += a, ss_sk += b, slip_ss_dp.push_back(a), slip_ss_sk.push_back(b), slip_n.push_back(static_cast<int>(ks.size()));
+    M3 a = M3::Zero();
+    for (const auto* k : ks) {
+      const V3 d = V3(k->summary.dp_N, k->summary.sinkage_m, k->summary.torque_Nm) - mean;
+      a += d * d.transpose();
+    }
+    ss += a, slip_ss.push_back(a), slip_n.push_back(static_cast<int>(ks.size()));
     dof += static_cast<int>(ks.size()) - 1;
-    base.slip.push_back(s), base.dp_N.push_back(mdp), base.sink_m.push_back(msk), base.steady.push_back(steady);
+    P.slip.push_back(s), P.dp_N.push_back(mean(0)), P.sink_m.push_back(mean(1)), P.tq_Nm.push_back(mean(2));
+    P.steady.push_back(steady);
   }
   // Realisation variance of one run: pooled between realisations, never below the mean
-  // within-run SE^2 (the rig's autocorrelation-aware SE). With 3 or more realisations a slip gets its own (run-to-run
-  // scatter grows with slip: the wheel passes fewer grains), floored at a quarter of the pooled.
-  R.v_dp = std::max(dof > 0 ? ss_dp / dof : 0.0, nse ? se2_dp / nse : 0.0);
-  R.v_sk = std::max(dof > 0 ? ss_sk / dof : 0.0, nse ? se2_sk / nse : 0.0);
-  R.run_var_dp.assign(base.slip.size(), R.v_dp), R.run_var_sk.assign(base.slip.size(), R.v_sk);
-  for (std::size_t i = 0; i < base.slip.size(); ++i) {
-    if (slip_n[i] >= 3) {
-      R.run_var_dp[i] = std::max(slip_ss_dp[i] / (slip_n[i] - 1), 0.25 * R.v_dp);
-      R.run_var_sk[i] = std::max(slip_ss_sk[i] / (slip_n[i] - 1), 0.25 * R.v_sk);
-    }
-    base.var_dp.push_back(R.run_var_dp[i] / slip_n[i]), base.var_sink.push_back(R.run_var_sk[i] / slip_n[i]);
-    base.run_var_dp.push_back(R.run_var_dp[i]), base.run_var_sink.push_back(R.run_var_sk[i]);
-    base.runs.push_back(slip_n[i]);
+  // within-run SE^2 (the rig's autocorrelation-aware SE). With 3 or more realisations a slip gets
+  // its own (run-to-run scatter grows with slip: the wheel passes fewer grains), floored at a
+  // quarter of the pooled. The correlations between DP, sinkage and torque are the pooled ones
+  // (a wheel that sinks deeper also pulls and needs torque differently), shrunk to |rho| <= 0.9
+  // so that a few realisations cannot make the covariance singular.
+  const V3 floor_var = nse ? V3(se2 / nse) : V3::Zero();
+  V3 pooled = V3::Zero();
+  for (int q = 0; q < 3; ++q) pooled(q) = std::max(dof > 0 ? ss(q, q) / dof : 0.0, floor_var(q));
+  R.v_dp = pooled(0), R.v_sk = pooled(1), R.v_tq = pooled(2);
+  M3 rho = M3::Identity();
+  if (dof > 0)
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        if (a != b && ss(a, a) > 0 && ss(b, b) > 0)
+          rho(a, b) = std::clamp(ss(a, b) / std::sqrt(ss(a, a) * ss(b, b)), -0.9, 0.9);
+  for (std::size_t i = 0; i < P.slip.size(); ++i) {
+    V3 v = pooled;
+    if (slip_n[i] >= 3)
+      for (int q = 0; q < 3; ++q) v(q) = std::max(slip_ss[i](q, q) / (slip_n[i] - 1), 0.25 * pooled(q));
+    const double n = slip_n[i];
+    P.run_var_dp.push_back(v(0)), P.run_var_sink.push_back(v(1)), P.run_var_tq.push_back(v(2));
+    P.var_dp.push_back(v(0) / n), P.var_sink.push_back(v(1) / n), P.var_tq.push_back(v(2) / n);
+    P.cov_dp_sink.push_back(rho(0, 1) * std::sqrt(v(0) * v(1)) / n);
+    P.cov_dp_tq.push_back(rho(0, 2) * std::sqrt(v(0) * v(2)) / n);
+    P.cov_sink_tq.push_back(rho(1, 2) * std::sqrt(v(1) * v(2)) / n);
+    P.runs.push_back(slip_n[i]);
   }
-  R.complete = base.slip.size() == slips.size();
-  R.realisations = static_cast<int>(base_vars.size());
+  P.dof = dof;
+  R.complete = P.slip.size() == slips.size();
+  R.realisations = static_cast<int>(vars.size());
   return R;
 }
 
@@ -550,12 +889,24 @@ Prediction realisationPrediction(const std::vector<VariantResult>& res, const st
   // One realisation: it cannot show its own scatter, so it takes the reference model's per-run
   // variance at each slip (never below its own within-run SE^2).
   Prediction p = R.base;
+  p.dof = borrow->dof;  // the borrowed variance was estimated with the reference's degrees of freedom
   for (std::size_t i = 0; i < p.slip.size(); ++i) {
     const auto it = std::find_if(borrow->slip.begin(), borrow->slip.end(), [&](double x) { return near(x, p.slip[i]); });
     if (it == borrow->slip.end()) continue;
     const std::size_t j = it - borrow->slip.begin();
     p.var_dp[i] = std::max(p.var_dp[i], borrow->run_var_dp[j]);
     p.var_sink[i] = std::max(p.var_sink[i], borrow->run_var_sink[j]);
+    if (j < borrow->run_var_tq.size()) p.var_tq[i] = std::max(p.var_tq[i], borrow->run_var_tq[j]);
+    // The baseline's correlations at this slip, applied to the borrowed variances.
+    auto rho = [&](const std::vector<double>& c, double va, double vb) {
+      return j < c.size() && va > 0 && vb > 0 ? c[j] / std::sqrt(va * vb) : 0.0;
+    };
+    const double r01 = rho(borrow->cov_dp_sink, borrow->var_dp[j], borrow->var_sink[j]);
+    const double r02 = rho(borrow->cov_dp_tq, borrow->var_dp[j], entry(borrow->var_tq, j));
+    const double r12 = rho(borrow->cov_sink_tq, borrow->var_sink[j], entry(borrow->var_tq, j));
+    p.cov_dp_sink[i] = r01 * std::sqrt(p.var_dp[i] * p.var_sink[i]);
+    p.cov_dp_tq[i] = r02 * std::sqrt(p.var_dp[i] * p.var_tq[i]);
+    p.cov_sink_tq[i] = r12 * std::sqrt(p.var_sink[i] * p.var_tq[i]);
   }
   return p;
 }
@@ -659,7 +1010,7 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
   // The baseline's results are final after this stage (the second keeps them): summarised once.
   const RealisationRuns BR = realisationsOf(res, base_vars, slips, omega);
   const bool run_cands =
-      c.candidates_if_fits || !decide(meas, BR.base, BR.complete, slips, fit, held, {}, c.p_value, c.min_aic_gain).fits;
+      c.candidates_if_fits || !decide(meas, BR.base, BR.complete, slips, fit, held, {}, c.p_value, c.min_aic_gain, c.seed).fits;
   if (run_cands) {
     // The baseline's cases are finished and kept; their results (and which of them ran now) are
     // the first stage's.
@@ -699,7 +1050,7 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
     }
     cin.push_back(ci);
   }
-  const Decision D = decide(meas, base, base_complete, slips, fit, held, cin, c.p_value, c.min_aic_gain);
+  const Decision D = decide(meas, base, base_complete, slips, fit, held, cin, c.p_value, c.min_aic_gain, c.seed);
   const Score &b_all = D.b_all, &b_fit = D.b_fit, &b_held = D.b_held;
   const double p_base = D.p_base;
   const bool fits = D.fits;
@@ -716,12 +1067,13 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
   {
     char t[512];
     std::snprintf(t, sizeof t,
-                  "%s: chi2 = %.1f over %d residuals (chi2/n = %.2f), p = %.3g, with sigma^2 = measured spread^2 + "
-                  "realisation variance / %d realisations",
+                  "%s: chi2 = %.1f over %d residuals (chi2/n = %.2f), p = %.3g by parametric bootstrap with the "
+                  "estimated variances redrawn (%.3g if they were known), with the data's uncertainty and the baseline's "
+                  "realisation covariance over %d realisations",
                   fits ? "within noise" : "systematic", b_all.chi2, b_all.n, b_all.n ? b_all.chi2 / b_all.n : 0.0,
-                  p_base, reps);
+                  p_base, D.p_chi2, reps);
     ev.push_back({{"what", "systematic or noise"}, {"chi2", b_all.chi2}, {"n", b_all.n}, {"p_value", p_base},
-                  {"systematic", !fits}, {"finding", t}});
+                  {"p_value_chi2", D.p_chi2}, {"systematic", !fits}, {"finding", t}});
   }
   {
     char t[512];
@@ -816,7 +1168,25 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
     if (order.size() >= 2 && cause >= 0 && order[0] == cause &&
         scores[order[0]].aic_gain - scores[order[1]].aic_gain < 2)
       t += " the runner-up " + cands[order[1]].name + " is within 2 of the cause: the data barely tell them apart";
-    ev.push_back({{"what", "ranking"}, {"finding", t}});
+    if (!order.empty())
+      t += fmt(" with no effect the best of them would reach %.1f on average, ", D.null_gain_mean) +
+           fmt("%.1f in 95 %% of cases (selection bias of the best of k)", D.null_gain_q95);
+    ev.push_back({{"what", "ranking"}, {"finding", t}, {"null_best_gain_mean", D.null_gain_mean},
+                  {"null_best_gain_sd", D.null_gain_sd}, {"null_best_gain_q95", D.null_gain_q95}});
+  }
+  if (D.runner_up >= 0)
+    ev.push_back({{"what", "ambiguity"}, {"cause", cands[cause].name}, {"runner_up", cands[D.runner_up].name},
+                  {"gain_difference", D.gain_difference}, {"gain_difference_sd", D.gain_difference_sd},
+                  {"ambiguous", D.ambiguous}, {"finding", (D.ambiguous ? "cannot tell " : "tells ") + cands[cause].name +
+                                                             " from " + cands[D.runner_up].name + "; separating measurement: " + D.separate}});
+  if (fits) {
+    json dj = json::object();
+    if (meas.has_dp) dj["dp_N"] = D.detectable[0];
+    if (meas.has_sinkage) dj["sinkage_m"] = D.detectable[1];
+    if (meas.has_torque) dj["torque_Nm"] = D.detectable[2];
+    ev.push_back({{"what", "power"}, {"detectable_uniform_shift", dj},
+                  {"finding", "a uniform shift of this size would on average lift chi2 to the p-value threshold; smaller effects "
+                              "these data cannot show"}});
   }
 
   // diagnosis.json
@@ -839,14 +1209,17 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
                    {"dp_meas_N", q.dp_N}, {"dp_sd_N", q.dp_sd_N}, {"dp_sim_N", base.dp_N[i]},
                    {"dp_sim_sd_N", std::sqrt(base.var_dp[i])}, {"sinkage_meas_m", q.sinkage_m},
                    {"sinkage_sd_m", q.sinkage_sd_m}, {"sinkage_sim_m", base.sink_m[i]},
-                   {"sinkage_sim_sd_m", std::sqrt(base.var_sink[i])}, {"steady", static_cast<bool>(base.steady[i])}});
+                   {"sinkage_sim_sd_m", std::sqrt(base.var_sink[i])}, {"torque_meas_Nm", q.torque_Nm},
+                   {"torque_sd_Nm", q.torque_sd_Nm}, {"torque_sim_Nm", entry(base.tq_Nm, i)},
+                   {"torque_sim_sd_Nm", std::sqrt(entry(base.var_tq, i))}, {"steady", static_cast<bool>(base.steady[i])}});
   }
   json J;
   J["measured"] = c.measured_path;
   J["baseline_config"] = c.baseline_path;
   J["fit_slips"] = fit;
   J["held_back_slips"] = held;
-  J["baseline"] = {{"rmse_dp_N", b_all.rmse_dp_N}, {"rmse_dp_sd_N", base_sd[RMSE_DP_B]},
+  J["measured_quantities"] = {{"dp", meas.has_dp}, {"sinkage", meas.has_sinkage}, {"torque", meas.has_torque}};
+  J["baseline"] = {{"rmse_dp_N", b_all.rmse_dp_N}, {"rmse_dp_sd_N", base_sd[RMSE_DP_B]}, {"rmse_torque_Nm", b_all.rmse_torque_Nm},
                    {"rmse_sinkage_m", b_all.rmse_sinkage_m}, {"rmse_sinkage_sd_m", base_sd[RMSE_SK_B]},
                    {"chi2", b_all.chi2}, {"n", b_all.n}, {"p_value", p_base}, {"chi2_fit", b_fit.chi2},
                    {"chi2_held_back", b_held.chi2}, {"realisations", reps},
@@ -863,7 +1236,8 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
       jc["rmse_dp_N"] = S.all.rmse_dp_N, jc["rmse_dp_sd_N"] = S.metric_sd[RMSE_DP_C];
       jc["rmse_sinkage_m"] = S.all.rmse_sinkage_m, jc["rmse_sinkage_sd_m"] = S.metric_sd[RMSE_SK_C];
       jc["chi2"] = S.all.chi2, jc["chi2_fit"] = S.fit.chi2, jc["chi2_held_back"] = S.held.chi2;
-      jc["aic_gain"] = S.aic_gain;
+      jc["aic_gain"] = S.aic_gain, jc["beats_selection_null"] = S.beats_null;
+      jc["rmse_torque_Nm"] = S.all.rmse_torque_Nm;
       jc["gain"] = S.metric[GAIN], jc["gain_sd"] = S.metric_sd[GAIN];
       jc["gain_dp_N"] = S.metric[GAIN_DP], jc["gain_dp_sd_N"] = S.metric_sd[GAIN_DP];
       jc["gain_sinkage_m"] = S.metric[GAIN_SK], jc["gain_sinkage_sd_m"] = S.metric_sd[GAIN_SK];
@@ -871,16 +1245,18 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
       json cp = json::array();
       for (std::size_t i = 0; i < S.pred.slip.size(); ++i)
         cp.push_back({{"slip", S.pred.slip[i]}, {"dp_sim_N", S.pred.dp_N[i]}, {"sinkage_sim_m", S.pred.sink_m[i]},
-                      {"steady", static_cast<bool>(S.pred.steady[i])}});
+                      {"torque_sim_Nm", entry(S.pred.tq_Nm, i)}, {"steady", static_cast<bool>(S.pred.steady[i])}});
       jc["points"] = cp;
     }
     J["candidates"].push_back(jc);
   }
-  J["cause"] = cause >= 0 ? cands[cause].name : "none";
+  J["cause"] = cause < 0 ? "none" : D.ambiguous ? "ambiguous" : cands[cause].name;
+  if (D.ambiguous) J["causes"] = {cands[cause].name, cands[D.runner_up].name};
   J["verdict"] = verdict;
   J["evidence"] = ev;
   J["notes"] = notes;
-  J["thresholds"] = {{"p_value", c.p_value}, {"min_aic_gain", c.min_aic_gain}};
+  J["thresholds"] = {{"p_value", c.p_value}, {"min_aic_gain", c.min_aic_gain}, {"null_best_gain_q95", D.null_gain_q95},
+                     {"seed", c.seed}};
   J["runs_dir"] = plan.out_dir;
   double case_wall = 0;
   int fresh = 0, ncase = 0;
@@ -985,9 +1361,11 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
     md << "\n## Notes\n\n";
     for (const auto& n : notes) md << "- " << n << "\n";
   }
-  md << "\nsigma² of a residual = measured spread² + the prediction's realisation variance (one run's pooled scatter "
-        "over the baseline's bed realisations, divided by the realisations averaged). ± values are parametric-bootstrap "
-        "standard deviations (2000 draws, seeded). Runs: `"
+  md << "\nchi2 of a slip = r' S^-1 r over the quantities the data have (DP, sinkage, torque), S = the measured mean's "
+        "uncertainty² + the prediction's realisation covariance (each model's own: its runs' pooled scatter and "
+        "correlations, over the runs averaged). The p-value is a parametric bootstrap that redraws the estimated "
+        "variances; a cause must beat the best-of-k gain that candidates with no effect reach (95 %). ± values are "
+        "parametric-bootstrap standard deviations (2000 draws, seed " + std::to_string(c.seed) + "). Runs: `"
      << plan.out_dir << "` (kept; a rerun reuses finished cases).\n";
   bed::writeFileAtomic(c.out_dir + "/diagnosis.md", md.str());
   std::cout << md.str();

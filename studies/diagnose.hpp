@@ -50,11 +50,14 @@
 ///   triaxial: {grains: 300, max_strain: 0.2, confining_kPa: 10}   # or false
 ///   p_value: 0.05
 ///   min_aic_gain: 4
+///   seed: 1597845525                # of every bootstrap (default 0x5eed2015; --seed overrides)
 ///   runs_dir: runs                  # case folders (default <out>/runs); share it between diagnoses
 ///                                   # of the same baseline and candidates to reuse their runs
 ///   output: {dir: ../../out/diagnose}
 ///   jobs: 2
 ///   threads: 1
+#include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -84,6 +87,7 @@ struct DiagnoseConfig {
   int triaxial_grains = 300;
   double triaxial_max_strain = 0.2, triaxial_confining_Pa = 10e3;
   double p_value = 0.05, min_aic_gain = 4;
+  std::uint64_t seed = 0x5eed2015;  ///< of every bootstrap (the same seed gives the same report)
   int jobs = 1, threads = 0;
 };
 
@@ -95,10 +99,16 @@ std::vector<DiagnoseCandidate> defaultCandidates(const WheelRunConfig& baseline)
 
 /// A model's prediction per slip with its variance (realisation noise of this prediction).
 struct Prediction {
-  std::vector<double> slip, dp_N, sink_m, var_dp, var_sink;
+  std::vector<double> slip, dp_N, sink_m, var_dp, var_sink;  ///< var_*: of the mean [N^2, m^2]
   std::vector<char> steady;
-  std::vector<double> run_var_dp, run_var_sink;  ///< variance of one realisation (var_* x runs)
-  std::vector<int> runs;                         ///< realisations behind each mean
+  /// Optional (empty: zero): torque [N m] and its variance; covariances of the mean between the
+  /// quantities (from the realisations' joint scatter; the data's uncertainties are independent).
+  std::vector<double> tq_Nm, var_tq, cov_dp_sink, cov_dp_tq, cov_sink_tq;
+  std::vector<double> run_var_dp, run_var_sink, run_var_tq;  ///< variance of one realisation (var_* x runs)
+  std::vector<int> runs;                                     ///< realisations behind each mean
+  /// Degrees of freedom of the realisation variance (0: not estimated from realisations: one run's
+  /// within-run SE, or borrowed). The p-value redraws the variance with these.
+  int dof = 0;
 };
 /// A model's prediction from the realisations `vars` of `res` at `slips`: per slip the mean of
 /// the runs, and as its variance the model's own per-run variance (pooled between its
@@ -113,11 +123,14 @@ std::string regimeOf(double slip);
 double chi2Survival(double x, int k);
 
 /// Misfit of a prediction against the data on the slips in `slips` (empty: all it has).
+/// chi2 = sum over slips of r' S^-1 r, r the residuals of the quantities the data have (DP,
+/// sinkage, torque), S = diag(measured mean's uncertainty^2) + the prediction's covariance (its
+/// realisation noise, DP-sinkage-torque correlations included).
 struct Score {
   double chi2 = 0;
-  int n = 0;  ///< residuals (2 per slip)
-  double rmse_dp_N = 0, rmse_sinkage_m = 0;
-  double mean_dp_resid_N = 0, mean_sink_resid_m = 0;  ///< simulated minus measured
+  int n = 0;  ///< residuals (per slip, one for each quantity the data have)
+  double rmse_dp_N = 0, rmse_sinkage_m = 0, rmse_torque_Nm = 0;
+  double mean_dp_resid_N = 0, mean_sink_resid_m = 0, mean_torque_resid_Nm = 0;  ///< simulated minus measured
 };
 Score scoreOf(const Prediction& p, const MeasuredData& m, const std::vector<double>& slips);
 
@@ -142,12 +155,14 @@ struct CandidateScore {
   Score fit, held, all;
   double aic_gain = 0;
   bool complete = false, warranted = false, where_ok = false;
+  bool beats_null = false;  ///< AIC gain above the 95 % point of the best-of-k gain with no effect
   std::string why;
   std::vector<double> metric, metric_sd;  ///< DiagMetric order, against the baseline
 };
 struct Decision {
   Score b_all, b_fit, b_held;
-  double p_base = 1;
+  double p_base = 1;                 ///< parametric bootstrap, estimated variances redrawn
+  double p_chi2 = 1;                 ///< the chi-square tail (every variance taken as known)
   bool fits = false;                 ///< the baseline fits within noise
   double regime_chi2[3] = {0, 0, 0};
   std::vector<double> regime_slips[3];
@@ -155,12 +170,21 @@ struct Decision {
   std::vector<double> base_metric, base_sd;
   std::vector<CandidateScore> scores;
   int cause = -1;                    ///< index into the candidates, or -1 (none)
+  /// The best AIC gain the candidates reach on these data if none has an effect (bootstrap).
+  double null_gain_mean = 0, null_gain_sd = 0, null_gain_q95 = -std::numeric_limits<double>::infinity();
+  int runner_up = -1;                ///< the next warranted candidate, when there is one
+  bool ambiguous = false;            ///< cause and runner-up within twice the sd of their difference
+  double gain_difference = 0, gain_difference_sd = 0;
+  std::string separate;              ///< what measurement would separate cause and runner-up
+  double detectable[3] = {0, 0, 0};  ///< smallest uniform DP [N], sinkage [m], torque [N m] shift detectable
   std::string verdict;
 };
+/// Chi-square quantile: the x with P(X >= x) = p_upper for k degrees of freedom.
+double chi2Quantile(double p_upper, int k);
 /// The decision of step 4 from the predictions (pure; tested directly).
 Decision decide(const MeasuredData& meas, const Prediction& base, bool base_complete, const std::vector<double>& slips,
                 const std::vector<double>& fit, const std::vector<double>& held, const std::vector<CandidateInput>& cands,
-                double p_value, double min_aic_gain);
+                double p_value, double min_aic_gain, std::uint64_t seed = 0x5eed2015);
 
 /// The whole command; returns 0, 6 when some case failed (the diagnosis uses what finished).
 int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override);

@@ -173,6 +173,7 @@ int main(int argc, char** argv) {
       int jobs = 0, threads = 0;
       std::vector<double> fit_slips;
       bool no_triaxial = false;
+      long long seed = -1;
     };
     auto o = std::make_shared<DiagnoseOptions>();
     auto* dg = app.add_subcommand("diagnose", "what the simulation gets wrong against measured data, the cause, the gain");
@@ -186,6 +187,7 @@ int main(int argc, char** argv) {
     dg->add_option("--threads", o->threads, "OpenMP threads per case");
     dg->add_option("--fit-slips", o->fit_slips, "slips that choose each candidate's level (default: measured slips <= 0.5)");
     dg->add_flag("--no-triaxial", o->no_triaxial, "skip the triaxial evidence");
+    dg->add_option("--seed", o->seed, "seed of every bootstrap (p-value, gains, selection null); default: the plan's");
     dg->callback([o]() {
       exitWith([&]() {
         auto c = studies::loadDiagnoseConfig(o->measured, o->baseline, o->plan);
@@ -199,6 +201,7 @@ int main(int argc, char** argv) {
           c.fit_slips = o->fit_slips;
         }
         if (o->no_triaxial) c.triaxial = false;
+        if (o->seed >= 0) c.seed = static_cast<std::uint64_t>(o->seed);
         return studies::runDiagnose(c, o->jobs, o->threads);
       });
     });

@@ -152,6 +152,19 @@ M3 weightOf(const V3& se, const M3& cov, const Use& u) {
     for (int b = 0; b < k; ++b) W(idx[a], idx[b]) = Si(a, b);
   return W;
 }
+/// ln det S over the quantities in use: the Gaussian likelihood's normalisation. Models scored with
+/// their own variances are compared by chi2 + ln det S, so a noisier model does not fit "better"
+/// merely by admitting more noise.
+double logDetOf(const V3& se, const M3& cov, const Use& u) {
+  int idx[3], k = 0;
+  for (int q = 0; q < 3; ++q)
+    if (u.q[q]) idx[k++] = q;
+  if (k == 0) return 0;
+  Eigen::MatrixXd S(k, k);
+  for (int a = 0; a < k; ++a)
+    for (int b = 0; b < k; ++b) S(a, b) = cov(idx[a], idx[b]) + (a == b ? se(idx[a]) * se(idx[a]) : 0.0);
+  return std::log(std::max(S.determinant(), 1e-300));
+}
 /// A lower-triangular L with L L' = cov (used block; zero elsewhere): draws of correlated noise.
 M3 choleskyOf(const M3& cov) {
   M3 c = cov;
@@ -289,6 +302,7 @@ Score scoreOf(const Prediction& p, const MeasuredData& m, const std::vector<doub
     if (!q || (!slips.empty() && !contains(slips, p.slip[i]))) continue;
     const V3 e = predOf(p, i) - measOf(*q);
     s.chi2 += e.dot(weightOf(measSeOf(m, *q), covOf(p, i), u) * e);
+    s.logdet += logDetOf(measSeOf(m, *q), covOf(p, i), u);
     if (u.q[0]) sdp += e(0) * e(0), rdp += e(0);
     if (u.q[1]) ssk += e(1) * e(1), rsk += e(1);
     if (u.q[2]) stq += e(2) * e(2), rtq += e(2);
@@ -500,6 +514,7 @@ struct ModelPts {
   std::vector<int> j;  ///< index into the model's own slips, per base slip (-1: absent)
   std::vector<V3> mean;
   std::vector<M3> W, L;
+  std::vector<double> logdet;
 };
 ModelPts modelPts(const Prediction& base, const Prediction& p, const MeasuredData& m) {
   ModelPts M;
@@ -509,11 +524,13 @@ ModelPts modelPts(const Prediction& base, const Prediction& p, const MeasuredDat
     const MeasuredPoint* q = m.at(base.slip[i]);
     if (it == p.slip.end() || !q) {
       M.j.push_back(-1), M.mean.push_back(V3::Zero()), M.W.push_back(M3::Zero()), M.L.push_back(M3::Zero());
+      M.logdet.push_back(0);
       continue;
     }
     const std::size_t j = it - p.slip.begin();
     M.j.push_back(static_cast<int>(j)), M.mean.push_back(predOf(p, j));
     M.W.push_back(weightOf(measSeOf(m, *q), covOf(p, j), u)), M.L.push_back(choleskyOf(covOf(p, j)));
+    M.logdet.push_back(logDetOf(measSeOf(m, *q), covOf(p, j), u));
   }
   return M;
 }
@@ -582,7 +599,7 @@ Decision decide(const MeasuredData& meas, const Prediction& base, bool base_comp
   // Candidates: the level that fits the fit slips best, then scored everywhere.
   std::vector<CandidateScore>& scores = D.scores;
   scores.resize(cands.size());
-  const double aic_base = b_all.chi2;
+  const double aic_base = b_all.chi2 + b_all.logdet;  // -2 ln L up to a constant
   for (std::size_t k = 0; k < cands.size(); ++k) {
     auto& S = scores[k];
     double best = std::numeric_limits<double>::infinity();
@@ -595,7 +612,7 @@ Decision decide(const MeasuredData& meas, const Prediction& base, bool base_comp
     S.complete = S.best_level >= 0;
     if (!S.complete) continue;
     S.fit = scoreOf(S.pred, meas, fit), S.held = scoreOf(S.pred, meas, held), S.all = scoreOf(S.pred, meas, {});
-    S.aic_gain = aic_base - (S.all.chi2 + 2 * cands[k].parameters);
+    S.aic_gain = aic_base - (S.all.chi2 + S.all.logdet + 2 * cands[k].parameters);
     bootstrap(pairOf(S.pred), seed + 2 + k, S.metric, S.metric_sd);
     S.where_ok = worst < 0 || S.metric[kOverall + 6 * worst + 5] < S.metric[kOverall + 6 * worst + 4];
   }
@@ -627,7 +644,7 @@ Decision decide(const MeasuredData& meas, const Prediction& base, bool base_comp
         for (std::size_t i = 0; i < B.j.size(); ++i)
           if (B.j[i] >= 0) {
             const V3 e = B.mean[i] + B.L[i] * gauss3(g) - m[i];
-            chib += e.dot(B.W[i] * e);
+            chib += e.dot(B.W[i] * e) + B.logdet[i];
           }
         double top = -std::numeric_limits<double>::infinity();
         for (std::size_t k = 0; k < cands.size(); ++k) {
@@ -638,7 +655,7 @@ Decision decide(const MeasuredData& meas, const Prediction& base, bool base_comp
             for (std::size_t i = 0; i < B.j.size(); ++i)
               if (C.j[i] >= 0 && B.j[i] >= 0) {
                 const V3 e = B.mean[i] + C.L[i] * gauss3(g) - m[i];
-                const double x = e.dot(C.W[i] * e);
+                const double x = e.dot(C.W[i] * e) + C.logdet[i];
                 xa += x, xf += in_fit[i] ? x : 0;
               }
             if (xf < fit_best) fit_best = xf, all_best = xa;
@@ -705,7 +722,7 @@ Decision decide(const MeasuredData& meas, const Prediction& base, bool base_comp
           const MeasuredPoint& q = at(meas, base.slip[i]);
           const V3 mm = measOf(q) + measSeOf(meas, q).cwiseProduct(gauss3(g));
           const V3 e1 = C1.mean[i] + C1.L[i] * gauss3(g) - mm, e2 = C2.mean[i] + C2.L[i] * gauss3(g) - mm;
-          x += e2.dot(C2.W[i] * e2) - e1.dot(C1.W[i] * e1);
+          x += e2.dot(C2.W[i] * e2) + C2.logdet[i] - e1.dot(C1.W[i] * e1) - C1.logdet[i];
         }
         x += 2.0 * (cands[k2].parameters - cands[k1].parameters);
         s1 += x, s2 += x * x;

@@ -23,13 +23,24 @@
 ///     replace them. A candidate's level is chosen on the fit slips; it is then scored on the
 ///     held-back slips as well as the fitted ones. They run after the baseline, and only if it
 ///     does not fit within noise (unless candidates_if_fits).
-///  4. The cause: none when the baseline fits within noise (p > p_value). Otherwise the candidate
-///     with the largest AIC gain (baseline chi2 minus the candidate's chi2 over all slips + 2 x
-///     its fitted parameters) among those that are warranted: AIC gain >= min_aic_gain, a gain
-///     above twice its sd, the held-back slips predicted no worse than by the baseline, and a
-///     smaller misfit in the regime where the baseline's was largest. None (verdict
-///     "unexplained") when no candidate is warranted. Gains carry a parametric-bootstrap standard
-///     deviation (measured spread and realisation noise redrawn, seeded).
+///  4. The cause. Every model (baseline and each candidate level) is scored with its own
+///     realisations: chi2 = sum over slips of r' S^-1 r over the quantities the data have (DP,
+///     sinkage, torque), S = the measured mean's uncertainty^2 + the model's realisation
+///     covariance (its runs' pooled scatter and correlations over the runs averaged; one run
+///     borrows the baseline's per-run covariance). The baseline fits within noise when the
+///     parametric-bootstrap p-value (estimated variances redrawn with their degrees of freedom)
+///     is > p_value: verdict "no systematic discrepancy", with the smallest uniform effect the data
+///     could have shown. Otherwise AIC gain = (chi2 + ln det S)_baseline - (chi2 + ln det S +
+///     2 x fitted parameters)_candidate, and a candidate is warranted when: AIC gain >=
+///     min_aic_gain, above the 95 % point of the best AIC gain that the same candidates reach
+///     with no effect (the selection null: each an inert copy of the baseline with its own
+///     noise, best level chosen as the real ones are), a gain above twice its bootstrap sd, the
+///     held-back slips predicted no worse than by the baseline, and a smaller misfit in the regime
+///     where the baseline's was largest. The cause is the warranted one with the largest AIC gain;
+///     "ambiguous" names two when the runner-up is within twice the sd of their difference, with
+///     the measurement that would separate them; "insufficient evidence" when a candidate gains
+///     >= min_aic_gain but is not warranted; "unexplained" when none gains. Bootstraps are seeded
+///     (`seed`).
 ///  5. diagnosis.json, diagnosis.md with diagnosis.png (and triaxial.png when run).
 ///
 /// Plan file (all keys optional; paths relative to it):
@@ -128,6 +139,7 @@ double chi2Survival(double x, int k);
 /// realisation noise, DP-sinkage-torque correlations included).
 struct Score {
   double chi2 = 0;
+  double logdet = 0;  ///< sum of ln det S: with chi2, -2 ln L up to a constant (AIC compares these)
   int n = 0;  ///< residuals (per slip, one for each quantity the data have)
   double rmse_dp_N = 0, rmse_sinkage_m = 0, rmse_torque_Nm = 0;
   double mean_dp_resid_N = 0, mean_sink_resid_m = 0, mean_torque_resid_Nm = 0;  ///< simulated minus measured

@@ -358,3 +358,180 @@ TEST(DiagnoseLikeWithLike, CandidatesDefaultToAsManyRealisationsAsTheBaseline) {
   EXPECT_EQ(loadDiagnoseConfig(meas, base, plan).candidate_replicates, 1);
   EXPECT_EQ(loadDiagnoseConfig(meas, base, "").candidate_replicates, loadDiagnoseConfig(meas, base, "").replicates);
 }
+
+// ---- Tests that can fail (issue #17, item 6): each asserts a property of the decision on
+// synthetic data whose answer is known, and where the answer depends on a part of the rule, the
+// same data scored without that part is shown to go wrong.
+namespace {
+/// `n` candidates with no effect: each level is the baseline's curve plus its own realisation
+/// noise (a fresh draw of the run-to-run scatter, variance var_dp / var_sink), as a real candidate
+/// that changes nothing would come out of the simulator.
+std::vector<CandidateInput> inertCandidates(int n, std::uint64_t seed, double var_dp, double var_sink) {
+  SeededGauss g(seed);
+  std::vector<CandidateInput> v;
+  for (int k = 0; k < n; ++k) {
+    CandidateInput c;
+    c.name = "inert-" + std::to_string(k);
+    c.parameters = 1;
+    for (int l = 0; l < 2; ++l) {
+      Prediction p = curve({0, 0, 0}, 0, var_dp, var_sink);
+      for (std::size_t i = 0; i < p.slip.size(); ++i)
+        p.dp_N[i] += std::sqrt(var_dp) * g(), p.sink_m[i] += std::sqrt(var_sink) * g();
+      c.levels.push_back(p), c.complete.push_back(1);
+    }
+    v.push_back(c);
+  }
+  return v;
+}
+}  // namespace
+
+// An effect outside every candidate family (a softer soil: DP 8 N lower and the wheel 3 mm deeper
+// at every slip; every candidate raises DP or lifts the wheel) is systematic but "unexplained".
+TEST(DiagnoseDecision, AnEffectOutsideEveryCandidateFamilyIsUnexplained) {
+  const std::vector<double> fit = {0, 0.1, 0.3, 0.5}, held = {0.7};
+  const Prediction base = curve({0, 0, 0}, 0, 0.5, 0.125e-6);
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    MeasuredData m = dataWith(nullptr, 0, seed);
+    for (auto& q : m.points) q.dp_N -= 8, q.sinkage_m += 0.003;
+    const Decision D = decide(m, base, true, kSlips, fit, held, candidates(), 0.05, 4);
+    EXPECT_FALSE(D.fits) << "seed " << seed;
+    EXPECT_EQ(D.cause, -1) << "seed " << seed << ": " << D.verdict;
+    EXPECT_EQ(D.verdict.rfind("unexplained", 0), 0u) << D.verdict;
+  }
+}
+
+// Candidates that change nothing are never named, however many are tried: the data hold an effect
+// no candidate has (so the baseline misfit is systematic and the candidates are scored), and five
+// inert candidates of two levels each compete. Without the selection null (AIC gain >= 4 and a
+// gain above twice its sd alone) the best of them would pass for a cause on some seeds; with it,
+// at most the nominal 5 % -- and a near miss is reported as "insufficient evidence".
+TEST(DiagnoseDecision, CandidatesWithNoEffectAreNotNamed) {
+  const std::vector<double> fit = {0, 0.1, 0.3, 0.5}, held = {0.7};
+  const Prediction base = curve({0, 0, 0}, 0, 0.5, 0.125e-6);
+  int named = 0, naive = 0, insufficient = 0;
+  const int seeds = 60;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    MeasuredData m = dataWith(nullptr, 0, 100 + seed);
+    for (auto& q : m.points) q.dp_N -= 3 + 6 * q.slip, q.sinkage_m += 0.0008;  // outside every family, modest
+    const auto inert = inertCandidates(5, 7000 + seed, 1.0, 0.25e-6);
+    const Decision D = decide(m, base, true, kSlips, fit, held, inert, 0.05, 4, 11 + seed);
+    if (D.fits) continue;
+    named += D.cause >= 0;
+    insufficient += D.verdict.rfind("insufficient evidence", 0) == 0;
+    for (const auto& S : D.scores) {
+      const bool held_ok = S.held.chi2 <= D.b_held.chi2;
+      if (S.complete && S.aic_gain >= 4 && S.metric[GAIN] > 2 * S.metric_sd[GAIN] && held_ok && S.where_ok) {
+        ++naive;
+        break;
+      }
+    }
+  }
+  std::printf("[decision] inert candidates named %d of %d, by the rule without the selection null %d, "
+              "'insufficient evidence' %d\n", named, seeds, naive, insufficient);
+  EXPECT_LE(named, 3);
+  EXPECT_GT(naive, named) << "the data should tempt the rule without the selection null";
+}
+
+// A real effect at a signal-to-noise ratio near one (rolling resistance at a quarter of the
+// signature that the decision test finds at 1.0) is never named as a cause: the verdict is "no
+// systematic discrepancy", "insufficient evidence" or "unexplained".
+TEST(DiagnoseDecision, AtSignalToNoiseNearOneNoCauseIsNamed) {
+  const std::vector<double> fit = {0, 0.1, 0.3, 0.5}, held = {0.7};
+  const Prediction base = curve({0, 0, 0}, 0, 0.5, 0.125e-6);
+  const Signature rolling = kSignatures[1].second;
+  int causes = 0, none = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const Decision D = decide(dataWith(&rolling, 0.25, seed), base, true, kSlips, fit, held, candidates(), 0.05, 4, seed);
+    causes += D.cause >= 0;
+    none += D.fits;
+    if (D.fits) EXPECT_NE(D.verdict.find("smallest uniform effect"), std::string::npos) << D.verdict;
+  }
+  EXPECT_LE(causes, 1);
+  EXPECT_GE(none, 10);
+}
+
+// The p-value means what it says when the prediction's variance is estimated: data drawn from the
+// model itself, the realisation variance estimated from 2 runs at each of 5 slips (5 degrees of
+// freedom), rejected at p < 0.05 about 5 % of the time by the bootstrap that redraws the estimate;
+// the chi-square tail that takes it as known rejects more often.
+TEST(DiagnoseDecision, PValueWithAnEstimatedVarianceHoldsItsLevel) {
+  const double run_var_dp = 16, run_var_sk = 4e-6;  // the simulation's run-to-run scatter dominates
+  SeededGauss g(42);
+  int reject_boot = 0, reject_chi2 = 0;
+  const int trials = 400;
+  for (int t = 0; t < trials; ++t) {
+    Prediction p;
+    double ss_dp = 0, ss_sk = 0;
+    std::vector<double> mdp, msk;
+    for (double s : kSlips) {
+      const double a1 = g(), a2 = g(), b1 = g(), b2 = g();
+      mdp.push_back(baseDp(s) + std::sqrt(run_var_dp) * (a1 + a2) / 2);
+      msk.push_back(baseSink(s) + std::sqrt(run_var_sk) * (b1 + b2) / 2);
+      ss_dp += run_var_dp * (a1 - a2) * (a1 - a2) / 2, ss_sk += run_var_sk * (b1 - b2) * (b1 - b2) / 2;
+    }
+    for (std::size_t i = 0; i < kSlips.size(); ++i) {
+      p.slip.push_back(kSlips[i]), p.dp_N.push_back(mdp[i]), p.sink_m.push_back(msk[i]), p.steady.push_back(1);
+      p.var_dp.push_back(ss_dp / 5 / 2), p.var_sink.push_back(ss_sk / 5 / 2);
+    }
+    p.dof = 5;
+    const Decision D = decide(dataWith(nullptr, 0, 5000 + t, 1), p, true, kSlips, kSlips, {}, {}, 0.05, 4, 77 + t);
+    reject_boot += D.p_base < 0.05, reject_chi2 += D.p_chi2 < 0.05;
+  }
+  std::printf("[p-value] rejection at 0.05 under the null: bootstrap %.3f, chi-square tail %.3f\n",
+              static_cast<double>(reject_boot) / trials, static_cast<double>(reject_chi2) / trials);
+  EXPECT_GE(reject_boot, 0.02 * trials);
+  EXPECT_LE(reject_boot, 0.085 * trials);
+  EXPECT_GT(reject_chi2, reject_boot);
+}
+
+// Unequal realisations: a baseline of 3 runs and a candidate of 2 runs of the same model, each
+// scored with its own scatter over its own count, so the candidate is not named by its noise.
+TEST(DiagnoseLikeWithLike, UnequalRealisationsOfTheSameModelAreNotNamed) {
+  const std::vector<double> slips = {0.0, 0.3, 0.7};
+  SeededGauss g(9);
+  int named = 0;
+  for (int t = 0; t < 40; ++t) {
+    std::vector<VariantResult> res;
+    for (int r = 0; r < 5; ++r) {
+      std::vector<double> dp, sk;
+      for (double s : slips) dp.push_back(baseDp(s) + 3 * g()), sk.push_back(baseSink(s) + 1e-3 * g());
+      res.push_back(runOf(slips, dp, sk));
+    }
+    const Prediction base = realisationPrediction(res, {0, 1, 2}, slips, 2.0, nullptr);
+    const Prediction cand = realisationPrediction(res, {3, 4}, slips, 2.0, &base);
+    EXPECT_EQ(base.runs[0], 3);
+    EXPECT_EQ(cand.runs[0], 2);
+    EXPECT_EQ(base.dof, 6);
+    EXPECT_EQ(cand.dof, 3);
+    MeasuredData m;
+    m.load_N = 110;
+    for (double s : slips) m.points.push_back({s, baseDp(s) + 15, 2.0, baseSink(s) - 0.004, 0.5e-3});  // far off
+    CandidateInput c;
+    c.name = "same-model", c.parameters = 1, c.levels = {cand}, c.complete = {1};
+    const Decision D = decide(m, base, true, slips, {0.0, 0.3}, {0.7}, {c}, 0.05, 4, 300 + t);
+    named += D.cause >= 0;
+  }
+  EXPECT_LE(named, 2);
+}
+
+// Torque and the DP-sinkage correlation: a data set with torque adds its residuals, and a
+// prediction whose DP and sinkage noise is correlated weighs their joint residual by the inverse
+// covariance (closed form for 2 x 2).
+TEST(DiagnoseScore, TorqueCountsAndCorrelatedNoiseIsWeighedJointly) {
+  MeasuredData m;
+  m.load_N = 110, m.has_torque = true;
+  MeasuredPoint q{0.3, 20.0, 1.0, 0.010, 0.001, 5.0, 0.5};
+  m.points = {q};
+  Prediction p;
+  p.slip = {0.3}, p.dp_N = {22}, p.sink_m = {0.012}, p.tq_Nm = {6}, p.steady = {1};
+  p.var_dp = {3}, p.var_sink = {3e-6}, p.var_tq = {0.75};
+  const double rho = 0.6;
+  p.cov_dp_sink = {rho * std::sqrt(3 * 3e-6)};
+  const Score s = scoreOf(p, m, {});
+  EXPECT_EQ(s.n, 3);
+  // DP-sinkage block: S = [[4, c], [c, 4e-6]], c = 0.6 sqrt(3 * 3e-6); residuals (2, 0.002).
+  const double c = rho * std::sqrt(9e-6), det = 4 * 4e-6 - c * c;
+  const double joint = (2 * 2 * 4e-6 - 2 * 2 * 0.002 * c + 0.002 * 0.002 * 4) / det;
+  EXPECT_NEAR(s.chi2, joint + 1.0 / (0.25 + 0.75), 1e-9 * s.chi2);
+  EXPECT_NEAR(s.rmse_torque_Nm, 1.0, 1e-12);
+}

@@ -127,9 +127,9 @@ double dominantPeriod(const std::vector<double>& y, double min_rho) {
     }
   if (k0 < 0) return 0;
   // The first local maximum that is significant as well as large (white noise's autocorrelations
-  // scatter by ~1/sqrt(n); the largest of n/2 of them reaches ~3/sqrt(n)). Not the largest one:
+  // scatter by ~1/sqrt(n); 3/sqrt(n) keeps false periods in white noise below 1 %). Not the largest one:
   // the peak at twice the period is damped only by (n - 2P)/(n - P) and noise can lift it above.
-  const double thresh = std::max(min_rho, 3.5 / std::sqrt(static_cast<double>(n))) * g[0];
+  const double thresh = std::max(min_rho, 3.0 / std::sqrt(static_cast<double>(n))) * g[0];
   int best = -1;
   for (int k = k0 + 1; k + 1 < static_cast<int>(g.size()); ++k)
     if (g[k] >= g[k - 1] && g[k] >= g[k + 1] && g[k] > thresh) {

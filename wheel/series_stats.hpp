@@ -42,7 +42,7 @@ SeriesStats seriesStats(const std::vector<double>& y);
 
 /// The dominant oscillation period of a series in samples, from its autocorrelation: the first
 /// first local maximum after the first negative lag (up to n / 2) that is above `min_rho` and
-/// above 3.5 / sqrt(n) (white noise rarely reaches that); 0 when the series shows no such
+/// above 3 / sqrt(n) (white noise reaches it < 1 % of the time); 0 when the series shows no such
 /// oscillation.
 double dominantPeriod(const std::vector<double>& y, double min_rho = 0.2);
 

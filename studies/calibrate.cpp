@@ -47,7 +47,8 @@ std::string gridName(double packing, double friction) {
 
 CalibrationConfig loadCalibrationConfig(const std::string& path) {
   const Reader r = Reader::load(path);
-  r.onlyKeys({"base", "preset", "measured", "fit_slips", "packings", "frictions", "predict", "output", "jobs", "threads"});
+  r.onlyKeys({"base", "preset", "measured", "fit_slips", "packings", "frictions", "predict", "include_unsteady", "output",
+              "jobs", "threads"});
   CalibrationConfig c;
   c.source = path;
   c.base = readBase(r, path);
@@ -68,6 +69,11 @@ CalibrationConfig loadCalibrationConfig(const std::string& path) {
     const std::string p = r.text("predict");
     if (p != "true" && p != "false") r.fail("predict", "must be true or false");
     c.predict = p == "true";
+  }
+  if (r.has("include_unsteady")) {
+    const std::string p = r.text("include_unsteady");
+    if (p != "true" && p != "false") r.fail("include_unsteady", "must be true or false");
+    c.include_unsteady = p == "true";
   }
   readFarmKeys(r, path, c.out_dir, c.jobs, c.threads);
   return c;
@@ -128,9 +134,21 @@ int runCalibration(CalibrationConfig c, int jobs_override, int threads_override)
               << c.fit_slips.size() << " fit slips (" << plan.variants.size() * c.fit_slips.size() << " cases, "
               << c.packings.size() << " beds) on " << farm->describe() << "\n";
   const auto res = runPlan(plan, *farm);
+  // Like with like: a slip is scored only where every grid point's case is steady (an unsteady
+  // average is not the soil's steady response), unless asked otherwise.
+  for (double s : c.fit_slips) {
+    bool steady = true;
+    for (const auto& v : res)
+      for (const auto& k : v.cases)
+        if (std::abs(k.slip - s) < 1e-9 && !k.summary.steady) steady = false;
+    (steady || c.include_unsteady ? R.scored_slips : R.unsteady_slips).push_back(s);
+  }
+  if (R.scored_slips.empty())
+    throw std::runtime_error(c.source + ": no fit slip is steady at every grid point (see each case's steady_note in "
+                             "its summary.json); drive longer (rig.drive_time_s) or set include_unsteady: true");
   for (std::size_t k = 0; k < res.size(); ++k) {
     R.grid[k].complete = res[k].complete;
-    R.grid[k].fit = misfitOf(res[k], meas, c.fit_slips);
+    R.grid[k].fit = misfitOf(res[k], meas, R.scored_slips);
   }
   pickBest(R);
   // Stage 2: the best fit at the held-out measured slips (every rank picks the same best: it
@@ -156,6 +174,7 @@ int runCalibration(CalibrationConfig c, int jobs_override, int threads_override)
   csv << "# interlock calibrate " << c.source << " against " << c.measured_path << "\n"
       << "packing,friction,chi2,n,chi2_per_n,rmse_dp_N,rmse_sinkage_m,complete\n";
   json J{{"source", c.source}, {"measured", c.measured_path}, {"fit_slips", c.fit_slips}, {"held_out_slips", held},
+         {"scored_fit_slips", R.scored_slips}, {"unsteady_fit_slips", R.unsteady_slips},
          {"farm", farm->describe()}, {"wall_s", wall}, {"grid", json::array()}};
   for (const auto& g : R.grid) {
     csv << g.packing << "," << g.friction << "," << g.fit.chi2 << "," << g.fit.n << ","
@@ -172,7 +191,13 @@ int runCalibration(CalibrationConfig c, int jobs_override, int threads_override)
      << c.packings.front() << "…" << c.packings.back() << " (" << c.packings.size() << ") x friction "
      << c.frictions.front() << "…" << c.frictions.back() << " (" << c.frictions.size() << "), fitted at slips";
   for (double s : c.fit_slips) md << " " << s;
-  md << ".\n\n";
+  md << ".";
+  if (!R.unsteady_slips.empty()) {
+    md << " Left out as not steady at some grid point (include_unsteady: true scores them):";
+    for (double s : R.unsteady_slips) md << " " << s;
+    md << ".";
+  }
+  md << "\n\n";
   const bool heat = runPlot("plot_heatmap.py", {c.out_dir + "/calibration.csv", c.out_dir + "/heatmap.png"});
   if (heat) md << "![misfit chi2/n over packing x friction](heatmap.png)\n\n";
   if (R.best < 0) {

@@ -10,6 +10,9 @@
 ///   packings: [0.58, 0.60, 0.62]  # bed target packing (a bed per packing, shared by frictions)
 ///   frictions: [0.3, 0.55, 0.8]   # grain-grain friction during the wheel run
 ///   predict: true                 # run the best fit at the other measured slips
+///   include_unsteady: false       # true: fit unsteady cases too (by default a fit slip counts
+///                                 # only where every grid point's case is steady, so that every
+///                                 # grid point is scored on the same slips)
 ///   output: {dir: ../../out/calibrate}
 ///   jobs: 2
 ///   threads: 1
@@ -32,6 +35,7 @@ struct CalibrationConfig {
   std::string measured_path;
   std::vector<double> fit_slips, packings, frictions;
   bool predict = true;
+  bool include_unsteady = false;
   std::string out_dir = "out/calibrate";
   int jobs = 1, threads = 0;
 };
@@ -49,6 +53,7 @@ struct CalibrationResult {
   double packing_lo = 0, packing_hi = 0, friction_lo = 0, friction_hi = 0;  ///< delta chi2 <= 2.30
   bool at_edge = false;
   Misfit prediction;  ///< the best fit at the held-out slips (empty when predict is off or none are left)
+  std::vector<double> scored_slips, unsteady_slips;  ///< fit slips scored / left out as not steady somewhere
 };
 
 CalibrationConfig loadCalibrationConfig(const std::string& path);

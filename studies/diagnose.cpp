@@ -391,7 +391,7 @@ DiagnoseConfig loadDiagnoseConfig(const std::string& measured, const std::string
     return c;
   }
   const Reader r = Reader::load(plan);
-  r.onlyKeys({"fit_slips", "replicates", "replicate_by", "candidate_replicates", "candidates", "candidates_if_fits", "triaxial", "p_value", "min_aic_gain", "seed", "runs_dir", "output", "jobs",
+  r.onlyKeys({"fit_slips", "replicates", "replicate_by", "candidate_replicates", "candidates", "candidates_if_fits", "triaxial", "p_value", "min_aic_gain", "seed", "include_unsteady", "runs_dir", "output", "jobs",
               "threads"});
   if (r.has("fit_slips")) {
     c.fit_slips = r.numbers("fit_slips", -0.999, 1, "(slip)");
@@ -443,6 +443,11 @@ DiagnoseConfig loadDiagnoseConfig(const std::string& measured, const std::string
     const std::string s = r.text("candidates_if_fits");
     if (s != "false" && s != "true") r.fail("candidates_if_fits", "give true or false");
     c.candidates_if_fits = s == "true";
+  }
+  if (r.has("include_unsteady")) {
+    const std::string s = r.text("include_unsteady");
+    if (s != "false" && s != "true") r.fail("include_unsteady", "give true or false");
+    c.include_unsteady = s == "true";
   }
   if (r.has("triaxial")) {
     const YAML::Node& t = r.node()["triaxial"];
@@ -1026,8 +1031,34 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
   std::vector<VariantResult> res = runPlan(stage1, *farm);
   // The baseline's results are final after this stage (the second keeps them): summarised once.
   const RealisationRuns BR = realisationsOf(res, base_vars, slips, omega);
+  // Slips where the baseline is not steady (a trend, Fz off the load, too few independent
+  // samples) are left out of the scoring for every model, unless the plan asks for them: an
+  // unsteady average is not the soil's steady response, and every model must be scored on the
+  // same slips.
+  std::vector<double> unsteady;
+  for (std::size_t i = 0; i < BR.base.slip.size(); ++i)
+    if (!BR.base.steady[i] && !c.include_unsteady) unsteady.push_back(BR.base.slip[i]);
+  MeasuredData meas_s = meas;
+  meas_s.points.erase(std::remove_if(meas_s.points.begin(), meas_s.points.end(),
+                                     [&](const MeasuredPoint& q) { return contains(unsteady, q.slip); }),
+                      meas_s.points.end());
+  auto keep = [&](std::vector<double> v) {
+    v.erase(std::remove_if(v.begin(), v.end(), [&](double s) { return contains(unsteady, s); }), v.end());
+    return v;
+  };
+  const std::vector<double> slips_s = keep(slips), fit_s = keep(fit), held_s = keep(held);
+  if (!unsteady.empty()) {
+    std::string t = "left out of the scoring as not steady in the baseline (include_unsteady: true scores them):";
+    for (double s : unsteady) t += " " + num(s);
+    notes.push_back(t);
+  }
+  if (fit_s.empty())
+    throw ConfigError(c.measured_path + ": no fit slip has a steady baseline (see the baseline cases' steady_note in " +
+                      plan.out_dir + "); drive longer (rig.drive_time_s in " + c.baseline_path +
+                      ") or set include_unsteady: true in the plan");
   const bool run_cands =
-      c.candidates_if_fits || !decide(meas, BR.base, BR.complete, slips, fit, held, {}, c.p_value, c.min_aic_gain, c.seed).fits;
+      c.candidates_if_fits ||
+      !decide(meas_s, BR.base, BR.complete, slips_s, fit_s, held_s, {}, c.p_value, c.min_aic_gain, c.seed).fits;
   if (run_cands) {
     // The baseline's cases are finished and kept; their results (and which of them ran now) are
     // the first stage's.
@@ -1067,7 +1098,7 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
     }
     cin.push_back(ci);
   }
-  const Decision D = decide(meas, base, base_complete, slips, fit, held, cin, c.p_value, c.min_aic_gain, c.seed);
+  const Decision D = decide(meas_s, base, base_complete, slips_s, fit_s, held_s, cin, c.p_value, c.min_aic_gain, c.seed);
   const Score &b_all = D.b_all, &b_fit = D.b_fit, &b_held = D.b_held;
   const double p_base = D.p_base;
   const bool fits = D.fits;

@@ -56,6 +56,7 @@
 ///     - name: rolling-resistance
 ///       levels: [{grain_contact: {rolling_friction: 0.1}}, {grain_contact: {rolling_friction: 0.3}}]
 ///       parameters: 1               # fitted parameters (default: 1 if several levels, else 0)
+///   include_unsteady: false         # true: also score slips where the baseline is not steady
 ///   candidates_if_fits: false       # true: run the candidates even when the baseline fits within
 ///                                   # noise (by default they are then not run: none is warranted)
 ///   triaxial: {grains: 300, max_strain: 0.2, confining_kPa: 10}   # or false
@@ -94,6 +95,7 @@ struct DiagnoseConfig {
   /// The baseline runs first; when it fits within noise the verdict is "none" whatever the
   /// candidates would give, so they are run only if this is set (to see their gains anyway).
   bool candidates_if_fits = false;
+  bool include_unsteady = false;  ///< score slips where the baseline is not steady (left out by default)
   bool triaxial = true;
   int triaxial_grains = 300;
   double triaxial_max_strain = 0.2, triaxial_confining_Pa = 10e3;

@@ -42,7 +42,8 @@ foreach(v rolling cohesion none)
   endforeach()
 endforeach()
 file(WRITE ${WORK}/truth.yaml "base: wheel.yaml\nslips: [0.1, 0.7]\nvariants:\n${variants}output: {dir: truth}\n")
-file(WRITE ${WORK}/plan.yaml "replicates: 3
+file(WRITE ${WORK}/plan.yaml "include_unsteady: true
+replicates: 3
 replicate_by: start-x
 candidate_replicates: 3
 triaxial: false

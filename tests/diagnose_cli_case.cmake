@@ -24,6 +24,7 @@ file(WRITE ${WORK}/plan.yaml "replicates: 2
 replicate_by: start-x
 candidate_replicates: 2
 candidates_if_fits: true   # the candidates' mechanics are checked whatever the verdict
+include_unsteady: true     # tiny drives are not steady; the mechanics are checked, not the physics
 triaxial: false
 candidates:
   - {name: rolling-resistance, levels: [{grain_contact: {rolling_friction: 0.3}}]}

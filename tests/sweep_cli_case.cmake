@@ -117,6 +117,7 @@ measured: synth.csv
 fit_slips: [0.1, 0.5]
 packings: [0.62]
 frictions: [0.3, 0.8]
+include_unsteady: true   # 0.07 s drives: the mechanics are checked, not a steady response
 output: {dir: calib}
 ")
 file(COPY ${WORK}/serial/beds DESTINATION ${WORK}/calib)

@@ -10,6 +10,7 @@ fit_slips: [0, 0.1, 0.3]
 packings: [0.58, 0.62]
 frictions: [0.55, 0.8]
 predict: true
+include_unsteady: true   # the quick drive leaves i = 0.1 and 0.3 unsteady; scored anyway
 output: {dir: ../../out/calibrate-quick}
 jobs: 2
 threads: 1

@@ -10,6 +10,8 @@ replicate_by: bed-seed   # realisations on beds of seeds 1 and 2. By start-x (th
                          # (chi2 34.8 on 6): neighbouring starts miss the ~3 mm sinkage scatter
                          # from patch to patch of this coarse bed.
 candidate_replicates: 2  # each candidate level as many times (single runs misnamed the tiny study's data)
+include_unsteady: true   # the quick drive (0.45 s) leaves i = 0.3 and 0.7 unsteady (Fz 11 % over
+                         # the load; sinkage still rising): scored anyway, which the report notes
 candidates:
   - name: polyhedral-grains
     set: {bed: {grain: {shape: polyhedron}}}   # at the bed's step, as every other case: the

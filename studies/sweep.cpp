@@ -65,13 +65,14 @@ Misfit misfitOf(const VariantResult& v, const MeasuredData& m, const std::vector
 }
 
 MeasuredData synthesize(const VariantResult& v, double dp_sd_N, double sinkage_sd_m, std::uint64_t seed,
-                        std::map<std::string, std::string> meta) {
-  return synthesize(std::vector<VariantResult>{v}, dp_sd_N, sinkage_sd_m, seed, std::move(meta));
+                        std::map<std::string, std::string> meta, double torque_sd_Nm) {
+  return synthesize(std::vector<VariantResult>{v}, dp_sd_N, sinkage_sd_m, seed, std::move(meta), torque_sd_Nm);
 }
 
 MeasuredData synthesize(const std::vector<VariantResult>& runs, double dp_sd_N, double sinkage_sd_m, std::uint64_t seed,
-                        std::map<std::string, std::string> meta) {
+                        std::map<std::string, std::string> meta, double torque_sd_Nm) {
   if (!(dp_sd_N > 0) || !(sinkage_sd_m > 0)) throw std::invalid_argument("synthetic data: the spreads must be > 0");
+  if (torque_sd_Nm < 0) throw std::invalid_argument("synthetic data: the torque spread must be > 0 (or 0: no torque)");
   if (runs.empty()) throw std::invalid_argument("synthetic data: no variant given");
   for (const auto& v : runs)
     if (v.cases.empty()) throw std::invalid_argument("synthetic data: variant '" + v.name + "' has no finished case");
@@ -79,6 +80,7 @@ MeasuredData synthesize(const std::vector<VariantResult>& runs, double dp_sd_N, 
   MeasuredData d;
   d.meta = std::move(meta);
   d.load_N = runs.front().cases.front().summary.load_N;
+  d.has_torque = torque_sd_Nm > 0;
   const int n = static_cast<int>(runs.size());
   if (n > 1) d.meta["runs"] = std::to_string(n), d.runs = n;
   // Each variant is one repeated run, measured with noise; a row is their mean and its spread
@@ -86,12 +88,14 @@ MeasuredData synthesize(const std::vector<VariantResult>& runs, double dp_sd_N, 
   const auto& first = runs.front();
   for (const auto& c : first.cases) {
     if (c.omega_rad_s != first.cases.front().omega_rad_s) continue;
-    std::vector<double> dp, sk;
+    std::vector<double> dp, sk, tq;
     for (const auto& v : runs)
       for (const auto& k : v.cases)
         if (std::abs(k.slip - c.slip) < 1e-9 && k.omega_rad_s == c.omega_rad_s) {
           dp.push_back(k.summary.dp_N + dp_sd_N * gauss());
           sk.push_back(k.summary.sinkage_m + sinkage_sd_m * gauss());
+          // Drawn after DP and sinkage, so data without torque keep their noise draws.
+          if (d.has_torque) tq.push_back(k.summary.torque_Nm + torque_sd_Nm * gauss());
           break;
         }
     if (static_cast<int>(dp.size()) != n) continue;  // a slip every run has
@@ -106,6 +110,7 @@ MeasuredData synthesize(const std::vector<VariantResult>& runs, double dp_sd_N, 
     p.slip = c.slip;
     p.dp_N = meanSd(dp, dp_sd_N, p.dp_sd_N);
     p.sinkage_m = meanSd(sk, sinkage_sd_m, p.sinkage_sd_m);
+    if (d.has_torque) p.torque_Nm = meanSd(tq, torque_sd_Nm, p.torque_sd_Nm);
     d.points.push_back(p);
   }
   if (d.points.empty()) throw std::invalid_argument("synthetic data: the variants share no slip");
@@ -123,6 +128,19 @@ double SeededGauss::uniform() {
 double SeededGauss::operator()() {
   const double u = uniform();
   return std::sqrt(-2 * std::log(u)) * std::cos(2 * M_PI * uniform());
+}
+
+std::string variantBed(const std::string& dir, const std::string& variant) {
+  const std::string p = dir + "/" + variant + "/variant.yaml";
+  if (!fs::exists(p)) return "";
+  try {
+    const YAML::Node n = YAML::LoadFile(p);
+    YAML::Emitter e;
+    e << YAML::Flow << n["bed"];
+    return e.c_str();
+  } catch (const std::exception& ex) {
+    throw std::runtime_error(p + ": cannot read the variant's config (" + std::string(ex.what()) + "); rerun the sweep");
+  }
 }
 
 VariantResult readVariant(const std::string& dir, const std::string& variant) {

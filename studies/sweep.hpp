@@ -111,17 +111,22 @@ class SeededGauss {
   std::uint64_t x_;
 };
 
-/// Synthetic "measured" data from a finished sweep variant (first omega): DP and sinkage per slip
-/// plus seeded Gaussian noise of the given standard deviations, which are written as the data's
-/// spread. For tests and studies that hide an effect in data; `meta` must name wheel, soil and
-/// source (say it is synthetic).
+/// Synthetic "measured" data from finished sweep variants (first omega). The noise model, as a lab
+/// repeats a test: each variant is one repeated run on its own fresh bed (a new bed seed: the
+/// CLI refuses variants that share a bed unless told), measured with independent Gaussian noise
+/// of the given standard deviations; a row is the runs' mean and its spread their sample
+/// standard deviation (at least the noise's), and the data say `runs: N`. So a row's standard
+/// error sd / sqrt(N) carries both the measurement noise and the run-to-run (bed-to-bed) scatter;
+/// from one variant the spread is the noise alone and understates a real repeat's. Torque is
+/// written (with its noise) when torque_sd_Nm > 0. `meta` must name wheel, soil and source (say
+/// it is synthetic).
 MeasuredData synthesize(const VariantResult& v, double dp_sd_N, double sinkage_sd_m, std::uint64_t seed,
-                        std::map<std::string, std::string> meta);
-/// The same from several variants taken as repeated runs (e.g. the same model with the wheel
-/// started at different places): each run gets the noise, a row is their mean, its spread their
-/// standard deviation (at least the noise's), and the data say `runs: N`.
+                        std::map<std::string, std::string> meta, double torque_sd_Nm = 0);
 MeasuredData synthesize(const std::vector<VariantResult>& runs, double dp_sd_N, double sinkage_sd_m, std::uint64_t seed,
-                        std::map<std::string, std::string> meta);
+                        std::map<std::string, std::string> meta, double torque_sd_Nm = 0);
+/// The bed a sweep variant ran on (its config's `bed` node as flow YAML; empty when the sweep
+/// folder has no variant.yaml for it): variants with the same text share a bed.
+std::string variantBed(const std::string& dir, const std::string& variant);
 /// A finished sweep's variant read back from <dir>/sweep.json and its case folders.
 VariantResult readVariant(const std::string& sweep_dir, const std::string& variant);
 

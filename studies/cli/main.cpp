@@ -145,13 +145,17 @@ int main(int argc, char** argv) {
   sw->add_flag("--report", sw_report, "run nothing: write the tables, plot and report from the cases finished so far");
   auto* sy = app.add_subcommand("synth-data", "synthetic measured data (CSV) from a finished sweep variant plus seeded noise");
   std::string sy_dir, sy_out, sy_source, sy_soil = "DEM bed of the sweep's config", sy_wheel;
-  double sy_dp_sd = 2.0, sy_sink_sd_mm = 1.0;
+  double sy_dp_sd = 2.0, sy_sink_sd_mm = 1.0, sy_tq_sd = 0;
+  bool sy_same_bed = false;
   std::uint64_t sy_seed = 1;
   sy->add_option("SWEEP_DIR", sy_dir, "output folder of a finished interlock sweep")->required();
   std::vector<std::string> sy_variants;
   sy->add_option("--variant", sy_variants, "which variant (default: base); several: repeated runs, averaged (the data say runs: N)");
   sy->add_option("--dp-sd-N", sy_dp_sd, "noise and stated spread of DP [N]");
   sy->add_option("--sinkage-sd-mm", sy_sink_sd_mm, "noise and stated spread of sinkage [mm]");
+  sy->add_option("--torque-sd-Nm", sy_tq_sd, "noise and stated spread of torque [N m] (default 0: no torque columns)");
+  sy->add_flag("--same-bed", sy_same_bed,
+               "accept variants that share a bed (their spread then misses the bed-to-bed scatter of a real repeat)");
   sy->add_option("--seed", sy_seed, "noise seed");
   sy->add_option("--source", sy_source, "source text for the header (default names the sweep and variant)");
   sy->add_option("--soil", sy_soil, "soil text for the header");
@@ -354,13 +358,31 @@ int main(int argc, char** argv) {
       std::vector<studies::VariantResult> vs;
       std::string names;
       for (const auto& n : sy_variants) vs.push_back(studies::readVariant(sy_dir, n)), names += (names.empty() ? "" : "+") + n;
+      // A repeat in the lab is a fresh bed: variants on one bed (the wheel started elsewhere)
+      // miss the bed-to-bed scatter, and the data's spread would understate a real repeat's.
+      std::map<std::string, std::string> bed_of;
+      for (const auto& n : sy_variants) {
+        const std::string b = studies::variantBed(sy_dir, n);
+        if (b.empty()) continue;
+        if (bed_of.count(b) && !sy_same_bed)
+          throw std::invalid_argument("--variant " + n + " and --variant " + bed_of[b] + " ran on the same bed (" + b +
+                                      "); a repeated run needs a fresh bed (a variant with another bed seed: set: {bed: "
+                                      "{bed: {seed: N}}}), or pass --same-bed to accept a spread without bed-to-bed scatter");
+        bed_of[b] = n;
+      }
+      if (vs.size() == 1)
+        std::fprintf(stderr, "synth-data: one variant: the spread is the noise alone (a real repeat would also scatter "
+                             "from bed to bed); give several variants on beds of other seeds\n");
       char src[512];
-      std::snprintf(src, sizeof src, "synthetic: interlock sweep %s variant %s + Gaussian noise (sd %g N, %g mm, seed %llu)",
-                    sy_dir.c_str(), names.c_str(), sy_dp_sd, sy_sink_sd_mm, static_cast<unsigned long long>(sy_seed));
+      std::snprintf(src, sizeof src, "synthetic: interlock sweep %s variant %s + Gaussian noise (sd %g N, %g mm%s, seed %llu)",
+                    sy_dir.c_str(), names.c_str(), sy_dp_sd, sy_sink_sd_mm,
+                    sy_tq_sd > 0 ? (", " + std::to_string(sy_tq_sd) + " N m").c_str() : "",
+                    static_cast<unsigned long long>(sy_seed));
       const auto d = studies::synthesize(vs, sy_dp_sd, 1e-3 * sy_sink_sd_mm, sy_seed,
                                          {{"wheel", sy_wheel.empty() ? "the sweep's wheel" : sy_wheel},
                                           {"soil", sy_soil},
-                                          {"source", sy_source.empty() ? std::string(src) : sy_source}});
+                                          {"source", sy_source.empty() ? std::string(src) : sy_source}},
+                                         sy_tq_sd);
       bed::writeFileAtomic(sy_out, studies::measuredCsv(d));
       std::printf("wrote %s: %zu slips\n", sy_out.c_str(), d.points.size());
       return 0;

@@ -36,7 +36,8 @@ struct Material {
 
 /// Mixed parameters of a material pair. E* and G* by the Hertz-Mindlin series rule; restitution,
 /// friction and rolling friction take the smaller of the two (the weaker surface governs, and a
-/// wall of the grain's own material gives the grain's values); cohesion the geometric mean.
+/// wall of the grain's own material gives the grain's values); cohesion the geometric mean (a wall
+/// or wheel sticks only if its own material has a cohesion energy density: 0 is a non-sticky wall).
 struct PairParams {
   double E_star = 0, G_star = 0, beta = 0, mu = 0, mu_r = 0, eta_r = 0, k_coh = 0;
   double restitution = 1;
@@ -108,9 +109,14 @@ struct RollingEPSD {
                      double R, double mu_r, double eta_r, double I_r, double Fn_repulsive);
 };
 
-/// Simplified JKR cohesion: attractive force k_coh * pi R delta while in contact (on B, along -n).
+/// Simplified JKR cohesion: attractive force k_coh x A while in contact (on B, along -n), with A
+/// the area of the circle in which the two undeformed surfaces intersect: A = 2 pi R* delta to
+/// first order in delta (two spheres: pi (R^2 - (R - delta/2)^2) with R* = R/2; sphere on a
+/// plane: pi (2 R delta - delta^2) with R* = R). That is LIGGGHTS' `cohesion sjkr` convention
+/// (the same k_coh gives the same force), and twice the Hertz contact area pi R* delta that
+/// interlock used before 2026-12-18.
 struct CohesionSJKR {
-  static double force(double k_coh, double R, double delta) { return k_coh * M_PI * R * delta; }
+  static double force(double k_coh, double R_star, double delta) { return k_coh * 2 * M_PI * R_star * delta; }
 };
 
 /// Time scales for choosing the step.

@@ -353,9 +353,10 @@ std::vector<DiagnoseCandidate> defaultCandidates(const WheelRunConfig& b) {
     out.push_back(c);
   }
   {
-    // Cohesion energy density as a fraction of the grains' Young's modulus: the SJKR force over
-    // the Hertz force is 3 pi k sqrt(R) / (4 E* sqrt(delta)), so k / E fixes it at a given
-    // relative overlap, whatever the grain size and stiffness.
+    // Cohesion energy density as a fraction of the grains' Young's modulus: the SJKR force
+    // 2 pi k R* delta over the Hertz force (4/3) E* sqrt(R*) delta^1.5 is
+    // 3 pi k sqrt(R*) / (2 E* sqrt(delta)), so k / E fixes it at a given relative overlap,
+    // whatever the grain size and stiffness.
     const double nu = b.bed_spec.material.nu;
     const double E = b.bed_spec.material.E_Pa > 0 ? b.bed_spec.material.E_Pa : 2 * b.bed_spec.shear_modulus_Pa * (1 + nu);
     DiagnoseCandidate c{"cohesion", {}, 1};

@@ -131,12 +131,15 @@ WheelRunConfig loadWheelConfig(const Reader& r, const std::string& path) {
   if (c.slips.empty()) r.fail("rig", "'slips' is empty");
   if (r.has("contact")) {
     const Reader k = r.child("contact");
-    k.onlyKeys({"wheel_friction", "wheel_E_Pa", "wheel_poisson", "wheel_restitution"});
+    k.onlyKeys({"wheel_friction", "wheel_E_Pa", "wheel_poisson", "wheel_restitution", "wheel_cohesion_Jm3"});
     auto& m = c.rig.wheel_material;
     m.friction = k.number("wheel_friction", 0, 5, "(coefficient)", m.friction);
     m.E_Pa = k.number("wheel_E_Pa", 1e5, 1e13, "Pa", m.E_Pa);
     m.nu = k.number("wheel_poisson", 0, 0.5, "(ratio)", m.nu);
     m.restitution = k.number("wheel_restitution", 0.01, 1, "(coefficient)", m.restitution);
+    // The wheel's own cohesion energy density: grain-wheel cohesion is the geometric mean of the
+    // two (contact/laws.hpp), so a wheel without it never sticks, whatever the grains'.
+    m.cohesion_Jm3 = k.number("wheel_cohesion_Jm3", 0, 1e9, "J/m^3", m.cohesion_Jm3);
   }
   if (r.has("grain_contact")) {
     const Reader k = r.child("grain_contact");

@@ -10,7 +10,7 @@
 ///   rig:    {slips: [..], omegas_rad_s: [..], load_N, ramp_time_s, spinup_time_s, drive_time_s,
 ///            margin_m, output_interval_s, vertical_damping_Ns_m, steady_fraction, dt_scale,
 ///            fz_tolerance, min_independent_samples}   # the last two: what counts as steady
-///   contact: {wheel_friction, wheel_E_Pa, wheel_poisson, wheel_restitution}
+///   contact: {wheel_friction, wheel_E_Pa, wheel_poisson, wheel_restitution, wheel_cohesion_Jm3}
 ///   grain_contact: {friction, rolling_friction, rolling_damping, cohesion_Jm3}   # for the run;
 ///           the bed keeps the parameters it was prepared with until the wheel is placed
 ///   output: {dir, checkpoint_every_s, vtk_snapshots}

@@ -57,8 +57,17 @@ TEST(RollingEPSD, SpringTorqueSaturatesAtMuRTimesRTimesFn) {
   EXPECT_NEAR(RollingEPSD::torque(h2, n, Vec3(0, 0, 5), 1e-4, 1e5, R, mu_r, 0.3, 1e-9, Fn).norm(), 0.0, 1e-15);
 }
 
-TEST(Cohesion, SjkrForceIsEnergyDensityTimesContactArea) {
-  EXPECT_DOUBLE_EQ(CohesionSJKR::force(1e5, 2e-3, 1e-5), 1e5 * M_PI * 2e-3 * 1e-5);
+// The SJKR area is the circle where the undeformed surfaces intersect (LIGGGHTS' convention):
+// for two spheres of radius R overlapping by delta, pi (R^2 - (R - delta/2)^2); on a plane,
+// pi (2 R delta - delta^2). Both tend to 2 pi R* delta (R* = R/2 and R) as delta -> 0.
+TEST(Cohesion, SjkrForceIsEnergyDensityTimesTheSurfacesIntersectionArea) {
+  const double k = 1e5, R = 2e-3;
+  for (double delta : {1e-7, 1e-6, 1e-5}) {
+    const double two_spheres = M_PI * (R * R - std::pow(R - delta / 2, 2));
+    const double on_plane = M_PI * (2 * R * delta - delta * delta);
+    EXPECT_NEAR(CohesionSJKR::force(k, R / 2, delta), k * two_spheres, 0.3 * delta / R * k * two_spheres) << delta;
+    EXPECT_NEAR(CohesionSJKR::force(k, R, delta), k * on_plane, 0.6 * delta / R * k * on_plane) << delta;
+  }
 }
 
 TEST(TimeScales, RayleighTimeOfBenchmarkA) {

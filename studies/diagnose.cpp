@@ -275,6 +275,7 @@ struct CandidateRun {
   std::vector<std::vector<int>> realisations;  ///< per level: every realisation's variant
   std::vector<std::string> level_text;
   int parameters = 0;
+  DiagnoseCandidate def;  ///< as planned (magnitudes)
 };
 
 
@@ -315,6 +316,37 @@ Score scoreOf(const Prediction& p, const MeasuredData& m, const std::vector<doub
   }
   return s;
 }
+
+namespace {
+/// The grain_contact parameter every level of `d` sets alone, with its values and the baseline's
+/// (rolling_friction, cohesion_Jm3, friction): then the magnitude can be fitted continuously.
+void inferMagnitudes(DiagnoseCandidate& d, const WheelRunConfig& b) {
+  d.magnitudes.clear(), d.magnitude_name.clear();
+  std::string key;
+  std::vector<double> v;
+  for (const auto& l : d.levels) {
+    if (!l.IsMap() || l.size() != 1 || !l["grain_contact"] || !l["grain_contact"].IsMap() || l["grain_contact"].size() != 1)
+      return;
+    const auto kv = *l["grain_contact"].begin();
+    const std::string k = kv.first.as<std::string>();
+    if (!key.empty() && k != key) return;
+    key = k;
+    try {
+      v.push_back(kv.second.as<double>());
+    } catch (const std::exception&) {
+      return;
+    }
+  }
+  const auto& g = b.rig.grain_contact;
+  const auto& mat = b.bed_spec.material;
+  double base = std::numeric_limits<double>::quiet_NaN();
+  if (key == "rolling_friction") base = std::isfinite(g.rolling_friction) ? g.rolling_friction : mat.rolling_friction;
+  else if (key == "cohesion_Jm3") base = std::isfinite(g.cohesion_Jm3) ? g.cohesion_Jm3 : mat.cohesion_Jm3;
+  else if (key == "friction") base = runFriction(b);
+  else return;
+  d.magnitude_name = "grain_contact." + key, d.magnitudes = v, d.base_magnitude = base;
+}
+}  // namespace
 
 std::vector<DiagnoseCandidate> defaultCandidates(const WheelRunConfig& b) {
   std::vector<DiagnoseCandidate> out;
@@ -377,6 +409,7 @@ std::vector<DiagnoseCandidate> defaultCandidates(const WheelRunConfig& b) {
     }
     out.push_back(c);
   }
+  for (auto& d : out) inferMagnitudes(d, b);
   return out;
 }
 
@@ -386,7 +419,7 @@ DiagnoseConfig loadDiagnoseConfig(const std::string& measured, const std::string
   c.baseline_path = baseline;
   c.plan_path = plan;
   const MeasuredData m = readMeasured(measured);
-  loadWheelConfig(baseline);  // a bad baseline is named before anything runs
+  const WheelRunConfig base_cfg = loadWheelConfig(baseline);  // a bad baseline is named before anything runs
   if (plan.empty()) {
     c.candidate_replicates = c.replicates;
     return c;
@@ -437,6 +470,7 @@ DiagnoseConfig loadDiagnoseConfig(const std::string& measured, const std::string
         }
       }
       d.parameters = static_cast<int>(v.number("parameters", 0, 10, "(fitted parameters)", d.levels.size() > 1 ? 1 : 0));
+      inferMagnitudes(d, base_cfg);
       c.candidates.push_back(d);
     }
   }
@@ -543,6 +577,67 @@ ModelPts modelPts(const Prediction& base, const Prediction& p, const MeasuredDat
 
 }  // namespace
 
+namespace {
+/// a + t (b - a), elementwise over every per-slip vector of two predictions on the same slips.
+Prediction lerpPrediction(const Prediction& a, const Prediction& b, double t) {
+  Prediction p = a;
+  auto mix = [&](std::vector<double>& x, const std::vector<double>& y) {
+    for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) x[i] += t * (y[i] - x[i]);
+  };
+  mix(p.dp_N, b.dp_N), mix(p.sink_m, b.sink_m), mix(p.tq_Nm, b.tq_Nm);
+  mix(p.var_dp, b.var_dp), mix(p.var_sink, b.var_sink), mix(p.var_tq, b.var_tq);
+  mix(p.cov_dp_sink, b.cov_dp_sink), mix(p.cov_dp_tq, b.cov_dp_tq), mix(p.cov_sink_tq, b.cov_sink_tq);
+  mix(p.run_var_dp, b.run_var_dp), mix(p.run_var_sink, b.run_var_sink), mix(p.run_var_tq, b.run_var_tq);
+  for (std::size_t i = 0; i < p.steady.size() && i < b.steady.size(); ++i) p.steady[i] = p.steady[i] && b.steady[i];
+  for (std::size_t i = 0; i < p.runs.size() && i < b.runs.size(); ++i) p.runs[i] = std::min(p.runs[i], b.runs[i]);
+  p.dof = std::min(a.dof, b.dof);
+  return p;
+}
+/// Same slips in the same order: the interpolation is meaningful.
+bool sameSlips(const Prediction& a, const Prediction& b) {
+  if (a.slip.size() != b.slip.size()) return false;
+  for (std::size_t i = 0; i < a.slip.size(); ++i)
+    if (!near(a.slip[i], b.slip[i])) return false;
+  return true;
+}
+}  // namespace
+
+MagnitudeFit fitMagnitude(const std::vector<std::pair<double, const Prediction*>>& nodes_in, const MeasuredData& m,
+                          const std::vector<double>& fit) {
+  MagnitudeFit F;
+  auto nodes = nodes_in;
+  std::sort(nodes.begin(), nodes.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  if (nodes.size() < 2) return F;
+  for (std::size_t k = 1; k < nodes.size(); ++k)
+    if (!sameSlips(*nodes[0].second, *nodes[k].second) || !(nodes[k].first > nodes[k - 1].first)) return F;
+  auto at = [&](double x) {
+    std::size_t k = 1;
+    while (k + 1 < nodes.size() && x > nodes[k].first) ++k;
+    const double t = (x - nodes[k - 1].first) / (nodes[k].first - nodes[k - 1].first);
+    return lerpPrediction(*nodes[k - 1].second, *nodes[k].second, std::clamp(t, 0.0, 1.0));
+  };
+  const double lo = nodes.front().first, hi = nodes.back().first;
+  const int n = 400;
+  std::vector<double> x(n + 1), obj(n + 1);
+  int best = 0;
+  for (int i = 0; i <= n; ++i) {
+    x[i] = lo + (hi - lo) * i / n;
+    const Score s = scoreOf(at(x[i]), m, fit);
+    obj[i] = s.chi2 + s.logdet;
+    if (obj[i] < obj[best]) best = i;
+  }
+  F.ok = true;
+  F.value = x[best];
+  // The 68 % interval of one parameter: where -2 ln L is within 1 of its minimum, around it.
+  int a = best, b = best;
+  while (a > 0 && obj[a - 1] <= obj[best] + 1) --a;
+  while (b < n && obj[b + 1] <= obj[best] + 1) ++b;
+  F.lo = x[a], F.hi = x[b];
+  F.at_edge = a == 0 || b == n;
+  F.pred = at(F.value);
+  return F;
+}
+
 double chi2Quantile(double p_upper, int k) {
   if (k <= 0) return 0;
   double lo = 0, hi = std::max(10.0, 4.0 * k);
@@ -617,6 +712,22 @@ Decision decide(const MeasuredData& meas, const Prediction& base, bool base_comp
     }
     S.complete = S.best_level >= 0;
     if (!S.complete) continue;
+    // A magnitude fitted continuously, when the candidate says which parameter its levels set
+    // and every level finished: the baseline (at its own value, when known) and the levels are
+    // the nodes; the level nearest the fitted value names the runs reported.
+    const auto& mg = cands[k].magnitudes;
+    if (cands[k].parameters >= 1 && mg.size() == cands[k].levels.size() && mg.size() >= 1 &&
+        std::all_of(cands[k].complete.begin(), cands[k].complete.end(), [](char c) { return c != 0; })) {
+      std::vector<std::pair<double, const Prediction*>> nodes;
+      if (std::isfinite(cands[k].base_magnitude)) nodes.push_back({cands[k].base_magnitude, &base});
+      for (std::size_t j = 0; j < mg.size(); ++j) nodes.push_back({mg[j], &cands[k].levels[j]});
+      S.magnitude = fitMagnitude(nodes, meas, fit);
+      if (S.magnitude.ok) {
+        S.pred = S.magnitude.pred;
+        for (std::size_t j = 0; j < mg.size(); ++j)
+          if (std::abs(mg[j] - S.magnitude.value) < std::abs(mg[S.best_level] - S.magnitude.value)) S.best_level = static_cast<int>(j);
+      }
+    }
     S.fit = scoreOf(S.pred, meas, fit), S.held = scoreOf(S.pred, meas, held), S.all = scoreOf(S.pred, meas, {});
     S.aic_gain = aic_base - (S.all.chi2 + S.all.logdet + 2 * cands[k].parameters);
     bootstrap(pairOf(S.pred), seed + 2 + k, S.metric, S.metric_sd);
@@ -639,7 +750,10 @@ Decision decide(const MeasuredData& meas, const Prediction& base, bool base_comp
       SeededGauss g(seed + 1000);
       const int draws = 1000;
       std::vector<double> best(draws);
-      std::vector<V3> m(B.j.size());
+      std::vector<V3> m(B.j.size()), base_draw(B.j.size(), V3::Zero());
+      std::vector<char> cont(cands.size(), 0), cont_base(cands.size(), 0);
+      for (std::size_t k = 0; k < cands.size(); ++k)
+        if (scores[k].magnitude.ok) cont[k] = 1, cont_base[k] = std::isfinite(cands[k].base_magnitude);
       std::vector<char> in_fit(B.j.size());
       for (std::size_t i = 0; i < B.j.size(); ++i) {
         in_fit[i] = contains(fit, base.slip[i]);
@@ -649,22 +763,44 @@ Decision decide(const MeasuredData& meas, const Prediction& base, bool base_comp
         double chib = 0;
         for (std::size_t i = 0; i < B.j.size(); ++i)
           if (B.j[i] >= 0) {
-            const V3 e = B.mean[i] + B.L[i] * gauss3(g) - m[i];
+            base_draw[i] = B.mean[i] + B.L[i] * gauss3(g);
+            const V3 e = base_draw[i] - m[i];
             chib += e.dot(B.W[i] * e) + B.logdet[i];
           }
         double top = -std::numeric_limits<double>::infinity();
         for (std::size_t k = 0; k < cands.size(); ++k) {
           if (lv[k].empty()) continue;
           double fit_best = std::numeric_limits<double>::infinity(), all_best = 0;
-          for (const ModelPts& C : lv[k]) {
+          // Inert levels: the baseline's mean plus each level's own noise.
+          std::vector<std::vector<V3>> draw(lv[k].size(), std::vector<V3>(B.j.size(), V3::Zero()));
+          for (std::size_t l = 0; l < lv[k].size(); ++l)
+            for (std::size_t i = 0; i < B.j.size(); ++i)
+              if (lv[k][l].j[i] >= 0 && B.j[i] >= 0) draw[l][i] = B.mean[i] + lv[k][l].L[i] * gauss3(g);
+          auto score = [&](const std::vector<V3>& c, const ModelPts& C) {
             double xf = 0, xa = 0;
             for (std::size_t i = 0; i < B.j.size(); ++i)
               if (C.j[i] >= 0 && B.j[i] >= 0) {
-                const V3 e = B.mean[i] + C.L[i] * gauss3(g) - m[i];
+                const V3 e = c[i] - m[i];
                 const double x = e.dot(C.W[i] * e) + C.logdet[i];
                 xa += x, xf += in_fit[i] ? x : 0;
               }
             if (xf < fit_best) fit_best = xf, all_best = xa;
+          };
+          for (std::size_t l = 0; l < lv[k].size(); ++l) score(draw[l], lv[k][l]);
+          // A continuous magnitude searches between its nodes too (here between the inert levels
+          // and, with a known baseline value, the baseline's own draw), with the nearer node's weights.
+          if (cont[k]) {
+            std::vector<const std::vector<V3>*> nd;
+            std::vector<const ModelPts*> nw;
+            if (cont_base[k]) nd.push_back(&base_draw), nw.push_back(&B);
+            for (std::size_t l = 0; l < lv[k].size(); ++l) nd.push_back(&draw[l]), nw.push_back(&lv[k][l]);
+            std::vector<V3> c(B.j.size());
+            for (std::size_t a = 0; a + 1 < nd.size(); ++a)
+              for (int q = 1; q < 20; ++q) {
+                const double t = q / 20.0;
+                for (std::size_t i = 0; i < B.j.size(); ++i) c[i] = (*nd[a])[i] + t * ((*nd[a + 1])[i] - (*nd[a])[i]);
+                score(c, t < 0.5 ? *nw[a] : *nw[a + 1]);
+              }
           }
           top = std::max(top, chib - all_best - 2 * cands[k].parameters);
         }
@@ -996,7 +1132,7 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
   const auto cands_in = c.candidates_given ? c.candidates : defaultCandidates(base_cfg);
   std::vector<CandidateRun> cands;
   for (const auto& d : cands_in) {
-    CandidateRun cr{d.name, {}, {}, {}, d.parameters};
+    CandidateRun cr{d.name, {}, {}, {}, d.parameters, d};
     for (std::size_t j = 0; j < d.levels.size(); ++j) {
       const std::string name = d.levels.size() == 1 ? d.name : d.name + "-" + std::to_string(j + 1);
       std::vector<int> rv;
@@ -1087,6 +1223,7 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
   for (const auto& cr : cands) {
     CandidateInput ci;
     ci.name = cr.name, ci.parameters = cr.parameters;
+    ci.magnitudes = cr.def.magnitudes, ci.base_magnitude = cr.def.base_magnitude, ci.magnitude_name = cr.def.magnitude_name;
     ci.incomplete_note = " (see error.txt in " + plan.out_dir + ")";
     if (!run_cands) ci.not_run = "not run: the baseline fits within noise (candidates_if_fits: true runs it)";
     for (const auto& rv : cr.realisations) {
@@ -1286,6 +1423,11 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
       jc["rmse_sinkage_m"] = S.all.rmse_sinkage_m, jc["rmse_sinkage_sd_m"] = S.metric_sd[RMSE_SK_C];
       jc["chi2"] = S.all.chi2, jc["chi2_fit"] = S.fit.chi2, jc["chi2_held_back"] = S.held.chi2;
       jc["aic_gain"] = S.aic_gain, jc["beats_selection_null"] = S.beats_null;
+      if (S.magnitude.ok)
+        jc["magnitude"] = {{"parameter", cands[k].def.magnitude_name}, {"value", S.magnitude.value},
+                           {"lo_68", S.magnitude.lo}, {"hi_68", S.magnitude.hi}, {"at_edge", S.magnitude.at_edge},
+                           {"baseline_value", std::isfinite(cands[k].def.base_magnitude) ? json(cands[k].def.base_magnitude)
+                                                                                         : json(nullptr)}};
       jc["rmse_torque_Nm"] = S.all.rmse_torque_Nm;
       jc["gain"] = S.metric[GAIN], jc["gain_sd"] = S.metric_sd[GAIN];
       jc["gain_dp_N"] = S.metric[GAIN_DP], jc["gain_dp_sd_N"] = S.metric_sd[GAIN_DP];
@@ -1368,8 +1510,9 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
                   1e3 * p["sinkage_sim_sd_m"].get<double>());
     md << line;
   }
-  md << "\n## Candidates\n\nEach candidate's level is chosen on the fit slips; chi2 over all slips; AIC gain = baseline "
-        "chi2 − (candidate chi2 + 2 × fitted parameters).\n\n"
+  md << "\n## Candidates\n\nEach candidate's magnitude is fitted on the fit slips (continuously between the baseline "
+        "and its levels where it sets one parameter, with the 68 % interval; else the best level); chi2 over all slips; "
+        "AIC gain = (chi2 + ln det S) of the baseline − (chi2 + ln det S + 2 × fitted parameters) of the candidate.\n\n"
      << "| candidate | level | chi2 fit | chi2 held back | AIC gain | RMSE DP [N] | RMSE sinkage [mm] | gain | verdict |\n"
      << "|---|---|---|---|---|---|---|---|---|\n";
   std::snprintf(line, sizeof line, "| baseline | – | %.1f | %.1f | – | %.2f ± %.2f | %.2f ± %.2f | – | – |\n", b_fit.chi2,
@@ -1381,8 +1524,12 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
       md << "| " << cands[k].name << " | – | – | – | – | – | – | – | " << S.why << " |\n";
       continue;
     }
-    std::snprintf(line, sizeof line, "| %s | `%s` | %.1f | %.1f | %.1f | %.2f ± %.2f | %.2f ± %.2f | %.0f ± %.0f %% | %s |\n",
-                  cands[k].name.c_str(), cands[k].level_text[S.best_level].c_str(), S.fit.chi2, S.held.chi2, S.aic_gain,
+    std::string lvl = "`" + cands[k].level_text[S.best_level] + "`";
+    if (S.magnitude.ok)
+      lvl = cands[k].def.magnitude_name + " = " + fmt("%.3g", S.magnitude.value) + " [" + fmt("%.3g", S.magnitude.lo) + ", " +
+            fmt("%.3g", S.magnitude.hi) + "]" + (S.magnitude.at_edge ? " (interval at the ladder's end)" : "");
+    std::snprintf(line, sizeof line, "| %s | %s | %.1f | %.1f | %.1f | %.2f ± %.2f | %.2f ± %.2f | %.0f ± %.0f %% | %s |\n",
+                  cands[k].name.c_str(), lvl.c_str(), S.fit.chi2, S.held.chi2, S.aic_gain,
                   S.all.rmse_dp_N, S.metric_sd[RMSE_DP_C], 1e3 * S.all.rmse_sinkage_m, 1e3 * S.metric_sd[RMSE_SK_C],
                   100 * S.metric[GAIN], 100 * S.metric_sd[GAIN], S.why.c_str());
     md << line;

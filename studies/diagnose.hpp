@@ -81,6 +81,11 @@ struct DiagnoseCandidate {
   std::string name;
   std::vector<YAML::Node> levels;  ///< each a `set` merged over the baseline
   int parameters = 0;              ///< fitted parameters (AIC penalty 2 each)
+  /// When every level sets one grain_contact parameter (rolling_friction, cohesion_Jm3 or
+  /// friction): its value per level and the baseline's, so the magnitude is fitted continuously.
+  std::string magnitude_name;
+  std::vector<double> magnitudes;
+  double base_magnitude = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct DiagnoseConfig {
@@ -158,11 +163,29 @@ struct CandidateInput {
   std::string name;
   int parameters = 0;
   std::vector<Prediction> levels;
+  /// Optional: the value of the one parameter each level sets (same order as levels), and the
+  /// baseline's value of it (NaN: unknown). Given, the magnitude is fitted continuously: the
+  /// prediction interpolated piecewise-linearly between baseline and levels, minimised on the
+  /// fit slips, reported with its interval, instead of picking a rung of the ladder.
+  std::vector<double> magnitudes;
+  double base_magnitude = std::numeric_limits<double>::quiet_NaN();
+  std::string magnitude_name;
   std::vector<char> complete;
   std::string incomplete_note;  ///< appended to "its runs did not finish"
   std::string not_run;          ///< non-empty: the candidate was deliberately not run, and why
 };
+/// A continuous fit of one parameter: minimum of chi2 + ln det S on the fit slips over the range the
+/// nodes span (piecewise-linear interpolation of every per-slip mean and variance between nodes);
+/// interval where it is within 1 of the minimum (68 %); at_edge: the interval reaches the range's end.
+struct MagnitudeFit {
+  bool ok = false, at_edge = false;
+  double value = 0, lo = 0, hi = 0;
+  Prediction pred;
+};
+MagnitudeFit fitMagnitude(const std::vector<std::pair<double, const Prediction*>>& nodes, const MeasuredData& m,
+                          const std::vector<double>& fit);
 struct CandidateScore {
+  MagnitudeFit magnitude;  ///< when the candidate has magnitudes (else not ok)
   int best_level = -1;
   std::vector<double> chi2_fit_levels;
   Prediction pred;

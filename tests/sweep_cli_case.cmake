@@ -105,9 +105,20 @@ if(rc EQUAL 0 OR NOT e MATCHES "variant 'mu0.8'.*holds cases of another config")
   message(FATAL_ERROR "a changed variant config reused the old cases or was not named (${rc}): ${e}")
 endif()
 
-# Calibration plumbing: data synthesized from the mu = 0.8 variant (plus small seeded noise) is
-# best fitted by friction 0.8, not 0.3, on the same bed (copied: same spec, reused).
-execute_process(COMMAND ${CMD} synth-data ${WORK}/serial --variant mu0.8 --dp-sd-N 0.05 --sinkage-sd-mm 0.1 --seed 7
+# Calibration recovers a known friction from data it did not make: the "measured" data are the
+# mu = 0.8 model on a bed of another seed (4; the grid runs on seed 3's bed, copied and reused)
+# plus seeded noise, and the grid's best fit must be friction 0.8, not 0.3.
+file(WRITE ${WORK}/truth_sweep.yaml "base: wheel.yaml
+slips: [0.1, 0.5]
+variants:
+  - {name: truth, set: {grain_contact: {friction: 0.8}, bed: {bed: {seed: 4}}}}
+output: {dir: truth}
+")
+execute_process(COMMAND ${CMD} sweep ${WORK}/truth_sweep.yaml RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "truth sweep on bed seed 4 failed (${rc}): ${o} ${e}")
+endif()
+execute_process(COMMAND ${CMD} synth-data ${WORK}/truth --variant truth --dp-sd-N 0.5 --sinkage-sd-mm 0.3 --seed 7
   --out ${WORK}/synth.csv RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
 if(NOT rc EQUAL 0 OR NOT EXISTS ${WORK}/synth.csv)
   message(FATAL_ERROR "synth-data failed (${rc}): ${o} ${e}")

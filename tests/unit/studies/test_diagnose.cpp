@@ -535,3 +535,33 @@ TEST(DiagnoseScore, TorqueCountsAndCorrelatedNoiseIsWeighedJointly) {
   EXPECT_NEAR(s.chi2, joint + 1.0 / (0.25 + 0.75), 1e-9 * s.chi2);
   EXPECT_NEAR(s.rmse_torque_Nm, 1.0, 1e-12);
 }
+
+// A magnitude fitted continuously: the hidden rolling signature at scale 1.0 sits between the
+// candidate's rungs (0.6 and 1.5, i.e. mu_r 0.12 and 0.30 with the baseline's 0 as a third node);
+// the fit returns mu_r near 0.2 and its 68 % interval covers the truth about 68 % of the time.
+TEST(DiagnoseMagnitude, FittedBetweenTheRungsWithAnIntervalThatCovers) {
+  const std::vector<double> fit = {0, 0.1, 0.3, 0.5}, held = {0.7};
+  const Prediction base = curve({0, 0, 0}, 0, 0.5, 0.125e-6);
+  const Signature rolling = kSignatures[1].second;
+  int cover = 0, named = 0;
+  double sum = 0;
+  const int seeds = 40;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    CandidateInput c;
+    c.name = "rolling-resistance", c.parameters = 1;
+    for (double scale : {0.6, 1.5}) c.levels.push_back(curve(rolling, scale, 1.0, 0.25e-6)), c.complete.push_back(1);
+    c.magnitudes = {0.12, 0.30}, c.base_magnitude = 0, c.magnitude_name = "grain_contact.rolling_friction";
+    const Decision D = decide(dataWith(&rolling, 1.0, 300 + seed), base, true, kSlips, fit, held, {c}, 0.05, 4, seed);
+    const MagnitudeFit& F = D.scores[0].magnitude;
+    ASSERT_TRUE(F.ok);
+    sum += F.value;
+    cover += F.lo <= 0.2 && 0.2 <= F.hi;
+    named += D.cause == 0;
+  }
+  std::printf("[magnitude] mean fitted mu_r %.4f (truth 0.2), 68 %% interval covers %d of %d, named %d\n", sum / seeds,
+              cover, seeds, named);
+  EXPECT_NEAR(sum / seeds, 0.2, 0.01);
+  EXPECT_GE(cover, 0.5 * seeds);
+  EXPECT_LE(cover, 0.85 * seeds);
+  EXPECT_GE(named, 0.9 * seeds);
+}

@@ -446,6 +446,7 @@ TEST(DiagnoseDecision, AtSignalToNoiseNearOneNoCauseIsNamed) {
     none += D.fits;
     if (D.fits) EXPECT_NE(D.verdict.find("smallest uniform effect"), std::string::npos) << D.verdict;
   }
+  std::printf("[snr~1] causes named %d of 20, 'no systematic discrepancy' %d\n", causes, none);
   EXPECT_LE(causes, 1);
   EXPECT_GE(none, 10);
 }
@@ -511,6 +512,7 @@ TEST(DiagnoseLikeWithLike, UnequalRealisationsOfTheSameModelAreNotNamed) {
     const Decision D = decide(m, base, true, slips, {0.0, 0.3}, {0.7}, {c}, 0.05, 4, 300 + t);
     named += D.cause >= 0;
   }
+  std::printf("[unequal] the same model at 3 and 2 realisations named %d of 40\n", named);
   EXPECT_LE(named, 2);
 }
 

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-# Shared by tests/diagnose_cli_case.cmake and studies/diagnose_hidden_tiny.cmake: synthetic
+# Shared by tests/diagnose_cli_case.cmake and tests/science_hidden_effects.cmake: synthetic
 # "measured" data from the truth sweep in WORK/truth, then `interlock diagnose` of it against
 # WORK/wheel.yaml with WORK/plan.yaml (runs in the plan's runs_dir).
 #   synth_and_diagnose(CMD WORK NAME SEED <synth-data options...>)

@@ -1,7 +1,7 @@
 # interlock diagnose end to end on a tiny seeded bed: data synthesized from a model with rolling
 # resistance and from the baseline's own model, each diagnosed against a tri-sphere baseline
 # with three grain-contact candidates (polyhedral and size-distribution candidates need beds of
-# their own; studies/diagnose_hidden_tiny.cmake runs all five). Checks the mechanics, not the
+# their own; tests/science_hidden_effects.cmake checks the physics end to end). Checks the mechanics, not the
 # physics (at this scale one run scatters by ~2.6 N and ~1.8 mm, as much as the effects; the
 # decision rule is tested on known curves in tests/unit/studies/test_diagnose.cpp):
 #  - diagnosis.json has the documented fields; the report and plot are written;

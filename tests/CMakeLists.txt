@@ -75,3 +75,8 @@ set_tests_properties(cli.sweep_parallel_mpi_resume_and_bad_configs PROPERTIES LA
 add_test(NAME cli.diagnose_outputs_shared_runs_and_bad_input COMMAND ${CMAKE_COMMAND}
   -DCMD=${CLI} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/diagnose_case -P ${CMAKE_CURRENT_SOURCE_DIR}/diagnose_cli_case.cmake)
 set_tests_properties(cli.diagnose_outputs_shared_runs_and_bad_input PROPERTIES LABELS regression TIMEOUT 1200)
+# Science tier: hidden effects end to end on simulator-made data (rolling resistance, a size
+# distribution no candidate has, none); ~10 min on 2 cores. `ctest -L science` runs it alone.
+add_test(NAME science.diagnose_names_hidden_effects_end_to_end COMMAND ${CMAKE_COMMAND}
+  -DCMD=${CLI} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/science_case -P ${CMAKE_CURRENT_SOURCE_DIR}/science_hidden_effects.cmake)
+set_tests_properties(science.diagnose_names_hidden_effects_end_to_end PROPERTIES LABELS science TIMEOUT 2400)

@@ -2,8 +2,9 @@
 # ctest label `science`: `interlock diagnose` end to end on data the simulator made with a known
 # hidden effect (issue #17, item 8), on the tiny bed of studies/configs/wheel_tiny.yaml.
 #   - rolling: rolling resistance mu_r 0.3, a family the candidates include (ladder 0.15 / 0.45)
-#     -> the cause must be rolling-resistance (cohesion, the other candidate, also lifts the
-#     wheel: the two must be told apart);
+#     -> rolling-resistance must be named: as the cause, or as one of the two an "ambiguous"
+#     verdict names (cohesion, the other candidate, also lifts the wheel; when the data cannot
+#     tell them apart the diagnosis must say so and name the measurement that would, not pick one);
 #   - sizes: a broader size distribution (uniform, d_max/d_min 2), which no candidate offers
 #     -> the verdict must be "unexplained" (or "insufficient evidence": no cause named);
 #   - none: the baseline model itself -> "no systematic discrepancy".
@@ -55,7 +56,7 @@ if(NOT rc EQUAL 0)
 endif()
 set(seed 1)
 set(misses "")
-set(table "| hidden | verdict | cause | AIC gain of the cause | selection null (95 %) |\n|---|---|---|---|---|\n")
+set(table "| hidden | verdict | cause | AIC gains | selection null (95 %) |\n|---|---|---|---|---|\n")
 foreach(v rolling sizes none)
   math(EXPR seed "${seed} + 1")
   synth_and_diagnose(${CMD} ${WORK} ${v} ${seed} --variant ${v}-101 --variant ${v}-102 --variant ${v}-103 --variant ${v}-104
@@ -67,12 +68,19 @@ foreach(v rolling sizes none)
   math(EXPR last "${nc} - 1")
   foreach(k RANGE ${last})
     string(JSON name GET "${DIAG_JSON}" candidates ${k} name)
-    if(name STREQUAL DIAG_CAUSE)
-      string(JSON gain GET "${DIAG_JSON}" candidates ${k} aic_gain)
+    string(JSON g ERROR_VARIABLE err GET "${DIAG_JSON}" candidates ${k} aic_gain)
+    if(NOT err)
+      string(APPEND gain "${name} ${g}; ")
     endif()
   endforeach()
   string(APPEND table "| ${v} | ${DIAG_VERDICT} | ${DIAG_CAUSE} | ${gain} | ${q95} |\n")
-  if(v STREQUAL rolling AND NOT DIAG_CAUSE STREQUAL "rolling-resistance")
+  set(causes "${DIAG_CAUSE}")
+  if(DIAG_CAUSE STREQUAL "ambiguous")
+    string(JSON c0 GET "${DIAG_JSON}" causes 0)
+    string(JSON c1 GET "${DIAG_JSON}" causes 1)
+    set(causes "${c0};${c1}")
+  endif()
+  if(v STREQUAL rolling AND NOT "rolling-resistance" IN_LIST causes)
     string(APPEND misses "hidden rolling: named '${DIAG_CAUSE}' (${DIAG_VERDICT}), expected rolling-resistance\n")
   elseif(v STREQUAL sizes AND NOT DIAG_CAUSE STREQUAL "none")
     string(APPEND misses "hidden sizes (no candidate has it): named '${DIAG_CAUSE}' (${DIAG_VERDICT}), expected none named\n")

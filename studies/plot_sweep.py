@@ -5,8 +5,10 @@
 
 usage: plot_sweep.py OUT.png TABLE.json [TABLE.json ...] [--measured FILE.csv] [--load N]
 
-Measured CSV: '#' comment lines, then a header with at least slip,dp_N,sinkage_m (optional
-dp_sd_N, sinkage_sd_m). Uses Debian's python3-matplotlib (installed by setup.sh).
+Measured CSV: studies/measured.hpp's format ('#' lines, then slip and any of dp_N|dp_kN,
+sinkage_m|sinkage_mm with their _sd_ spreads). Uses Debian's python3-matplotlib (installed by
+setup.sh). Beside OUT.png it writes OUT.png.json: every labelled series as drawn (read back from
+the plot's own lines, in the axes' units: N and mm), so a test can check the plotted numbers.
 """
 import csv
 import json
@@ -105,6 +107,17 @@ def main(argv):
     ax1.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(out, dpi=120)
+    drawn = []
+    def series(label, ln):
+        return {"label": label, "x": [float(v) for v in ln.get_xdata()], "y": [float(v) for v in ln.get_ydata()]}
+    for ax in (ax1, ax2):
+        # errorbar() labels its container, not its data line; plot() labels the line itself.
+        lines = [series(c.get_label(), c.lines[0]) for c in ax.containers
+                 if hasattr(c, "lines") and c.lines[0] is not None and not c.get_label().startswith("_")]
+        lines += [series(ln.get_label(), ln) for ln in ax.get_lines() if not ln.get_label().startswith("_")]
+        drawn.append({"ylabel": ax.get_ylabel(), "lines": lines})
+    with open(out + ".json", "w") as f:
+        json.dump({"axes": drawn}, f, indent=1)
 
 
 if __name__ == "__main__":

@@ -567,3 +567,31 @@ TEST(DiagnoseMagnitude, FittedBetweenTheRungsWithAnIntervalThatCovers) {
   EXPECT_LE(cover, 0.85 * seeds);
   EXPECT_GE(named, 0.9 * seeds);
 }
+
+// The gain's bootstrap sd means what it says: over repeated experiments (the data and both
+// models' realisation noise drawn afresh each time, a real rolling effect hidden), the spread of
+// the observed normalised gain matches the mean bootstrap sd reported with it.
+TEST(DiagnoseDecision, TheGainsBootstrapSdMatchesItsSpreadOverRepeatedExperiments) {
+  const std::vector<double> fit = {0, 0.1, 0.3, 0.5}, held = {0.7};
+  const Signature rolling = kSignatures[1].second;
+  SeededGauss g(77);
+  const int trials = 200;
+  double s1 = 0, s2 = 0, sd_mean = 0, aic1 = 0, aic2 = 0;
+  for (int t = 0; t < trials; ++t) {
+    Prediction base = curve({0, 0, 0}, 0, 0.5, 0.125e-6), cand = curve(rolling, 1.0, 0.5, 0.125e-6);
+    for (Prediction* p : {&base, &cand})
+      for (std::size_t i = 0; i < p->slip.size(); ++i)
+        p->dp_N[i] += std::sqrt(p->var_dp[i]) * g(), p->sink_m[i] += std::sqrt(p->var_sink[i]) * g();
+    CandidateInput c;
+    c.name = "rolling-resistance", c.parameters = 0, c.levels = {cand}, c.complete = {1};
+    const Decision D = decide(dataWith(&rolling, 1.0, 900 + t), base, true, kSlips, fit, held, {c}, 0.05, 4, t);
+    const auto& S = D.scores[0];
+    s1 += S.metric[GAIN], s2 += S.metric[GAIN] * S.metric[GAIN], sd_mean += S.metric_sd[GAIN] / trials;
+    aic1 += S.aic_gain, aic2 += S.aic_gain * S.aic_gain;
+  }
+  const double mean = s1 / trials, sd = std::sqrt(s2 / trials - mean * mean);
+  std::printf("[gain] normalised gain %.3f: sd over experiments %.4f, mean bootstrap sd %.4f (ratio %.2f)\n", mean, sd,
+              sd_mean, sd_mean / sd);
+  EXPECT_GT(sd_mean / sd, 0.8);
+  EXPECT_LT(sd_mean / sd, 1.25);
+}

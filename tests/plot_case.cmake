@@ -1,17 +1,17 @@
 include(${CMAKE_CURRENT_LIST_DIR}/table_config_copy.cmake)
+# plot_ok(NAME CSV): plots the table with the measured CSV into NAME.png, or stops.
+function(plot_ok name csv)
+  execute_process(COMMAND /usr/bin/python3 ${PLOT} ${WORK}/${name}.png ${WORK}/table_wong_reece.json --measured ${WORK}/${csv}
+    RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0 OR NOT EXISTS ${WORK}/${name}.png)
+    message(FATAL_ERROR "plot ${name} with ${csv} failed: ${err}")
+  endif()
+endfunction()
 file(WRITE ${WORK}/measured.csv "# synthetic points for the plot test\nslip,dp_N,dp_sd_N,sinkage_m\n0.1,20,3,0.012\n0.5,35,3,0.018\n")
-execute_process(COMMAND /usr/bin/python3 ${PLOT} ${WORK}/sweep.png ${WORK}/table_wong_reece.json --measured ${WORK}/measured.csv
-  RESULT_VARIABLE rc ERROR_VARIABLE err)
-if(NOT rc EQUAL 0 OR NOT EXISTS ${WORK}/sweep.png)
-  message(FATAL_ERROR "plot failed: ${err}")
-endif()
+plot_ok(sweep measured.csv)
 # A DP-only file in kN (measured.hpp accepts any subset of the quantities, in its units) plots too.
 file(WRITE ${WORK}/dp_only.csv "# DP only\nslip,dp_kN,dp_sd_N\n0.1,0.020,3\n0.5,0.035,3\n")
-execute_process(COMMAND /usr/bin/python3 ${PLOT} ${WORK}/dp_only.png ${WORK}/table_wong_reece.json --measured ${WORK}/dp_only.csv
-  RESULT_VARIABLE rc ERROR_VARIABLE err)
-if(NOT rc EQUAL 0 OR NOT EXISTS ${WORK}/dp_only.png)
-  message(FATAL_ERROR "plot of DP-only measured data failed: ${err}")
-endif()
+plot_ok(dp_only dp_only.csv)
 # The plotted numbers, read back from the plot's own lines (OUT.png.json): the table's DP at each
 # slip as the table JSON has it, and the measured DP converted from kN to N (0.020 kN -> 20 N).
 file(WRITE ${WORK}/check_plot.py [=[

@@ -79,4 +79,5 @@ set_tests_properties(cli.diagnose_outputs_shared_runs_and_bad_input PROPERTIES L
 # distribution no candidate has, none); ~10 min on 2 cores. `ctest -L science` runs it alone.
 add_test(NAME science.diagnose_names_hidden_effects_end_to_end COMMAND ${CMAKE_COMMAND}
   -DCMD=${CLI} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/science_case -P ${CMAKE_CURRENT_SOURCE_DIR}/science_hidden_effects.cmake)
-set_tests_properties(science.diagnose_names_hidden_effects_end_to_end PROPERTIES LABELS science TIMEOUT 2400)
+# COST: start it first, so the rest of the suite runs beside it rather than after it.
+set_tests_properties(science.diagnose_names_hidden_effects_end_to_end PROPERTIES LABELS science TIMEOUT 2400 COST 10000)

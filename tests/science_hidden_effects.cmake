@@ -17,6 +17,7 @@
 # power: its rolling data came out "no systematic discrepancy" (p = 0.055 once the variances
 # estimated from three runs were redrawn; 2e-4 if they had been known).
 # usage: cmake -DCMD=interlock -DWORK=folder -P tests/science_hidden_effects.cmake
+cmake_minimum_required(VERSION 3.18)  # script mode: IN_LIST and string(JSON)
 include(${CMAKE_CURRENT_LIST_DIR}/../studies/diagnose_common.cmake)
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})

@@ -706,8 +706,10 @@ Decision decide(const MeasuredData& meas, const Prediction& base, bool base_comp
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t j = 0; j < cands[k].levels.size(); ++j) {
       const bool done = cands[k].complete[j];
-      const double x = done ? scoreOf(cands[k].levels[j], meas, fit).chi2 : std::numeric_limits<double>::quiet_NaN();
-      S.chi2_fit_levels.push_back(x);
+      // -2 ln L on the fit slips (chi2 + ln det S), as the magnitude fit and the selection null use.
+      const Score sf = done ? scoreOf(cands[k].levels[j], meas, fit) : Score{};
+      const double x = done ? sf.chi2 + sf.logdet : std::numeric_limits<double>::quiet_NaN();
+      S.chi2_fit_levels.push_back(done ? sf.chi2 : x);
       if (done && x < best) best = x, S.best_level = static_cast<int>(j), S.pred = cands[k].levels[j];
     }
     S.complete = S.best_level >= 0;

@@ -136,34 +136,28 @@ M3 covOf(const Prediction& p, std::size_t i) {
   c(1, 2) = c(2, 1) = entry(p.cov_sink_tq, i);
   return c;
 }
-/// The inverse of S = diag(se^2) + cov over the quantities in use, embedded in a 3x3 matrix with
-/// zeros for the rest: chi2 of a residual r is then r' W r.
-M3 weightOf(const V3& se, const M3& cov, const Use& u) {
+/// S = diag(se^2) + cov over the quantities in use, as its inverse W embedded in a 3x3 matrix
+/// (zeros for the rest: chi2 of a residual r is then r' W r) and ln det S, the Gaussian
+/// likelihood's normalisation. Models scored with their own variances are compared by
+/// chi2 + ln det S, so a noisier model does not fit "better" merely by admitting more noise.
+struct Weight {
+  M3 W = M3::Zero();
+  double logdet = 0;
+};
+Weight weightOf(const V3& se, const M3& cov, const Use& u) {
   int idx[3], k = 0;
   for (int q = 0; q < 3; ++q)
     if (u.q[q]) idx[k++] = q;
-  M3 W = M3::Zero();
-  if (k == 0) return W;
+  Weight w;
+  if (k == 0) return w;
   Eigen::MatrixXd S(k, k);
   for (int a = 0; a < k; ++a)
     for (int b = 0; b < k; ++b) S(a, b) = cov(idx[a], idx[b]) + (a == b ? se(idx[a]) * se(idx[a]) : 0.0);
   const Eigen::MatrixXd Si = S.inverse();
   for (int a = 0; a < k; ++a)
-    for (int b = 0; b < k; ++b) W(idx[a], idx[b]) = Si(a, b);
-  return W;
-}
-/// ln det S over the quantities in use: the Gaussian likelihood's normalisation. Models scored with
-/// their own variances are compared by chi2 + ln det S, so a noisier model does not fit "better"
-/// merely by admitting more noise.
-double logDetOf(const V3& se, const M3& cov, const Use& u) {
-  int idx[3], k = 0;
-  for (int q = 0; q < 3; ++q)
-    if (u.q[q]) idx[k++] = q;
-  if (k == 0) return 0;
-  Eigen::MatrixXd S(k, k);
-  for (int a = 0; a < k; ++a)
-    for (int b = 0; b < k; ++b) S(a, b) = cov(idx[a], idx[b]) + (a == b ? se(idx[a]) * se(idx[a]) : 0.0);
-  return std::log(std::max(S.determinant(), 1e-300));
+    for (int b = 0; b < k; ++b) w.W(idx[a], idx[b]) = Si(a, b);
+  w.logdet = std::log(std::max(S.determinant(), 1e-300));
+  return w;
 }
 /// A lower-triangular L with L L' = cov (used block; zero elsewhere): draws of correlated noise.
 M3 choleskyOf(const M3& cov) {
@@ -302,8 +296,9 @@ Score scoreOf(const Prediction& p, const MeasuredData& m, const std::vector<doub
     const MeasuredPoint* q = m.at(p.slip[i]);
     if (!q || (!slips.empty() && !contains(slips, p.slip[i]))) continue;
     const V3 e = predOf(p, i) - measOf(*q);
-    s.chi2 += e.dot(weightOf(measSeOf(m, *q), covOf(p, i), u) * e);
-    s.logdet += logDetOf(measSeOf(m, *q), covOf(p, i), u);
+    const Weight w = weightOf(measSeOf(m, *q), covOf(p, i), u);
+    s.chi2 += e.dot(w.W * e);
+    s.logdet += w.logdet;
     if (u.q[0]) sdp += e(0) * e(0), rdp += e(0);
     if (u.q[1]) ssk += e(1) * e(1), rsk += e(1);
     if (u.q[2]) stq += e(2) * e(2), rtq += e(2);
@@ -542,7 +537,7 @@ double bootstrapP(const Prediction& p, const MeasuredData& m, const std::vector<
       const V3 r = t.L * gauss3(g);
       V3 se = t.mse;
       for (int q = 0; q < 3; ++q) se(q) *= std::sqrt(chi2Ratio(g, dof_m));
-      x += r.dot(weightOf(se, t.cov * fp, u) * r);
+      x += r.dot(weightOf(se, t.cov * fp, u).W * r);
     }
     hit += x >= chi2_obs;
   }
@@ -569,8 +564,9 @@ ModelPts modelPts(const Prediction& base, const Prediction& p, const MeasuredDat
     }
     const std::size_t j = it - p.slip.begin();
     M.j.push_back(static_cast<int>(j)), M.mean.push_back(predOf(p, j));
-    M.W.push_back(weightOf(measSeOf(m, *q), covOf(p, j), u)), M.L.push_back(choleskyOf(covOf(p, j)));
-    M.logdet.push_back(logDetOf(measSeOf(m, *q), covOf(p, j), u));
+    const M3 cov = covOf(p, j);
+    const Weight w = weightOf(measSeOf(m, *q), cov, u);
+    M.W.push_back(w.W), M.L.push_back(choleskyOf(cov)), M.logdet.push_back(w.logdet);
   }
   return M;
 }

@@ -65,16 +65,8 @@ CalibrationConfig loadCalibrationConfig(const std::string& path) {
   }
   c.packings = distinctList(r, "packings", 0.3, 0.74, "(solid fraction)");
   c.frictions = distinctList(r, "frictions", 0, 2, "(coefficient)");
-  if (r.has("predict")) {
-    const std::string p = r.text("predict");
-    if (p != "true" && p != "false") r.fail("predict", "must be true or false");
-    c.predict = p == "true";
-  }
-  if (r.has("include_unsteady")) {
-    const std::string p = r.text("include_unsteady");
-    if (p != "true" && p != "false") r.fail("include_unsteady", "must be true or false");
-    c.include_unsteady = p == "true";
-  }
+  c.predict = r.flag("predict", c.predict);
+  c.include_unsteady = r.flag("include_unsteady", c.include_unsteady);
   readFarmKeys(r, path, c.out_dir, c.jobs, c.threads);
   return c;
 }

@@ -474,11 +474,7 @@ DiagnoseConfig loadDiagnoseConfig(const std::string& measured, const std::string
     if (s != "false" && s != "true") r.fail("candidates_if_fits", "give true or false");
     c.candidates_if_fits = s == "true";
   }
-  if (r.has("include_unsteady")) {
-    const std::string s = r.text("include_unsteady");
-    if (s != "false" && s != "true") r.fail("include_unsteady", "give true or false");
-    c.include_unsteady = s == "true";
-  }
+  c.include_unsteady = r.flag("include_unsteady", c.include_unsteady);
   if (r.has("triaxial")) {
     const YAML::Node& t = r.node()["triaxial"];
     if (t.IsScalar()) {

@@ -43,15 +43,6 @@ WheelRunConfig presetWheel(const std::string& name) {
   return c;
 }
 
-namespace {
-bool flag(const Reader& r, const std::string& k, bool fallback) {
-  if (!r.has(k)) return fallback;
-  const std::string v = r.text(k);
-  if (v != "true" && v != "false") r.fail(k, "must be true or false");
-  return v == "true";
-}
-}  // namespace
-
 WheelRunConfig loadWheelConfig(const std::string& path) { return loadWheelConfig(Reader::load(path), path); }
 
 WheelRunConfig loadWheelConfig(const Reader& r, const std::string& path) {
@@ -84,7 +75,7 @@ WheelRunConfig loadWheelConfig(const Reader& r, const std::string& path) {
     g.cleat_height_m = w.number("cleat_height_m", 0, 0.5, "m", g.cleat_height_m);
     g.cleat_thickness_m = w.number("cleat_thickness_m", 1e-4, 0.1, "m", g.cleat_thickness_m);
     g.segments = static_cast<int>(w.number("segments", 24, 2000, "(count)", g.segments));
-    g.tie_down_patch = flag(w, "tie_down_patch", g.tie_down_patch);
+    g.tie_down_patch = w.flag("tie_down_patch", g.tie_down_patch);
     g.tie_down_span_deg = w.number("tie_down_span_deg", 1, 90, "deg", g.tie_down_span_deg);
     g.tie_down_depth_m = w.number("tie_down_depth_m", 1e-4, 0.1, "m", g.tie_down_depth_m);
     if (w.has("stl")) {

@@ -68,6 +68,13 @@ std::string Reader::text(const std::string& key, const std::string& fallback) co
   return has(key) ? text(key) : fallback;
 }
 
+bool Reader::flag(const std::string& key, bool fallback) const {
+  if (!has(key)) return fallback;
+  const std::string v = text(key);
+  if (v != "true" && v != "false") fail(key, "must be true or false");
+  return v == "true";
+}
+
 std::vector<double> Reader::numbers(const std::string& key, double lo, double hi,
                                     const std::string& unit) const {
   if (!has(key)) fail(key, "missing; give a list of numbers in " + unit);

@@ -31,6 +31,8 @@ class Reader {
                 double fallback) const;
   std::string text(const std::string& key) const;
   std::string text(const std::string& key, const std::string& fallback) const;
+  /// true or false (the fallback when absent); anything else is named with the fix.
+  bool flag(const std::string& key, bool fallback) const;
   std::vector<double> numbers(const std::string& key, double lo, double hi,
                               const std::string& unit) const;
   /// Rejects keys not in `allowed` (catches typos such as 'frction_angle_deg').

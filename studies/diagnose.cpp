@@ -119,6 +119,13 @@ struct Use {
   int n() const { return q[0] + q[1] + q[2]; }
 };
 Use useOf(const MeasuredData& m) { return Use{{m.has_dp, m.has_sinkage, m.has_torque}}; }
+/// How each quantity is named in reports, with the unit and the factor from SI to it.
+struct Quantity {
+  const char* name;
+  const char* unit;
+  double scale;
+};
+constexpr Quantity kQuantity[3] = {{"DP", "N", 1}, {"sinkage", "mm", 1e3}, {"torque", "N m", 1}};
 V3 measOf(const MeasuredPoint& q) { return V3(q.dp_N, q.sinkage_m, q.torque_Nm); }
 /// The measured mean's uncertainty (spread / sqrt(runs)) per quantity.
 V3 measSeOf(const MeasuredData& m, const MeasuredPoint& q) {
@@ -869,10 +876,7 @@ Decision decide(const MeasuredData& meas, const Prediction& base, bool base_comp
       // What would separate them: the quantity and slip where their predictions differ most for
       // their noise (and the data's uncertainty, where the data have that quantity) -- torque too,
       // which every run predicts even where the data lack it.
-      const char* qn[3] = {"DP", "sinkage", "torque"};
-      const char* qu[3] = {"N", "mm", "N m"};
-      const double qs[3] = {1, 1e3, 1};
-      double zbest = 0;
+      double zbest = 0, va = 0, vb = 0;
       int qb = -1;
       std::size_t ib = 0;
       const Prediction &P1 = scores[k1].pred, &P2 = scores[k2].pred;
@@ -886,16 +890,15 @@ Decision decide(const MeasuredData& meas, const Prediction& base, bool base_comp
         for (int k = 0; k < 3; ++k) {
           const double se = q && use.q[k] ? measSeOf(meas, *q)(k) : 0.0;
           const double sd = std::sqrt(ca(k, k) + cb(k, k) + se * se);
-          if (sd > 0 && std::abs(a(k) - b(k)) / sd > zbest) zbest = std::abs(a(k) - b(k)) / sd, qb = k, ib = i;
+          if (sd > 0 && std::abs(a(k) - b(k)) / sd > zbest)
+            zbest = std::abs(a(k) - b(k)) / sd, qb = k, ib = i, va = a(k), vb = b(k);
         }
       }
       char t[400];
       if (qb >= 0 && zbest >= 2) {
-        const V3 a = predOf(P1, ib);
-        const auto j = std::find_if(P2.slip.begin(), P2.slip.end(), [&](double x) { return near(x, P1.slip[ib]); }) - P2.slip.begin();
-        const V3 b = predOf(P2, j);
-        std::snprintf(t, sizeof t, "%s at slip %.2f: %s predicts %.3g %s, %s %.3g %s (%.1f sd apart)%s", qn[qb], P1.slip[ib],
-                      cands[k1].name.c_str(), qs[qb] * a(qb), qu[qb], cands[k2].name.c_str(), qs[qb] * b(qb), qu[qb], zbest,
+        const Quantity& Q = kQuantity[qb];
+        std::snprintf(t, sizeof t, "%s at slip %.2f: %s predicts %.3g %s, %s %.3g %s (%.1f sd apart)%s", Q.name, P1.slip[ib],
+                      cands[k1].name.c_str(), Q.scale * va, Q.unit, cands[k2].name.c_str(), Q.scale * vb, Q.unit, zbest,
                       use.q[qb] ? "" : "; these data do not have it: measure it");
       } else {
         std::snprintf(t, sizeof t,
@@ -920,13 +923,11 @@ Decision decide(const MeasuredData& meas, const Prediction& base, bool base_comp
                   "effect these data would show at p = %.2g:",
                   D.p_base, p_value);
     verdict = t;
-    const char* qn[3] = {"DP", "sinkage", "torque"};
-    const char* qu[3] = {"N", "mm", "N m"};
-    const double qs[3] = {1, 1e3, 1};
     bool first = true;
     for (int q = 0; q < 3; ++q)
       if (use.q[q]) {
-        std::snprintf(t, sizeof t, "%s %s %.2g %s", first ? "" : ",", qn[q], qs[q] * D.detectable[q], qu[q]);
+        const Quantity& Q = kQuantity[q];
+        std::snprintf(t, sizeof t, "%s %s %.2g %s", first ? "" : ",", Q.name, Q.scale * D.detectable[q], Q.unit);
         verdict += t, first = false;
       }
   } else if (cause >= 0 && D.ambiguous) {

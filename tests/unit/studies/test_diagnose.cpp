@@ -596,3 +596,35 @@ TEST(DiagnoseDecision, TheGainsBootstrapSdMatchesItsSpreadOverRepeatedExperiment
   EXPECT_GT(sd_mean / sd, 0.8);
   EXPECT_LT(sd_mean / sd, 1.35);
 }
+
+// Two candidates that explain DP and sinkage equally but predict different torque: the verdict is
+// "ambiguous", names both, and names torque at the slip where they differ most as the measurement
+// to make (these data have no torque).
+TEST(DiagnoseDecision, TwoCandidatesThatFitAlikeAreAmbiguousAndTheSeparatingMeasurementIsNamed) {
+  const std::vector<double> sl = {0, 0.3, 0.7};
+  auto model = [&](double ddp, double dsk, double dtq_per_slip) {
+    Prediction p;
+    for (double s : sl) {
+      p.slip.push_back(s), p.dp_N.push_back(10 + ddp), p.sink_m.push_back(0.01 + dsk), p.tq_Nm.push_back(5 + dtq_per_slip * s);
+      p.var_dp.push_back(0.25), p.var_sink.push_back(1e-8), p.var_tq.push_back(0.01), p.steady.push_back(1);
+    }
+    return p;
+  };
+  MeasuredData m;
+  m.load_N = 110;
+  for (double s : sl) m.points.push_back({s, 15, 0.5, 0.005, 0.0002});
+  const Prediction base = model(0, 0, 0);
+  CandidateInput a, b;
+  a.name = "more-torque", a.levels = {model(5, -0.005, 1)}, a.complete = {1};
+  b.name = "less-torque", b.levels = {model(5, -0.005, -1)}, b.complete = {1};
+  const Decision D = decide(m, base, true, sl, {0, 0.3}, {0.7}, {a, b}, 0.05, 4);
+  ASSERT_TRUE(D.ambiguous) << D.verdict;
+  EXPECT_EQ(D.verdict.rfind("ambiguous: ", 0), 0u) << D.verdict;
+  EXPECT_NE(D.verdict.find("more-torque"), std::string::npos) << D.verdict;
+  EXPECT_NE(D.verdict.find("less-torque"), std::string::npos) << D.verdict;
+  // Torque at 0.7 differs by 1.4 N m against sqrt(0.01 + 0.01) N m of noise: 9.9 sd.
+  EXPECT_NE(D.separate.find("torque at slip 0.70"), std::string::npos) << D.separate;
+  EXPECT_NE(D.separate.find("5.7 N m"), std::string::npos) << D.separate;
+  EXPECT_NE(D.separate.find("4.3 N m"), std::string::npos) << D.separate;
+  EXPECT_NE(D.separate.find("measure it"), std::string::npos) << D.separate;
+}

@@ -127,6 +127,26 @@ std::vector<TableRow> buildTable(const TableConfig& c) {
   return rows;
 }
 
+std::vector<std::string> slipResponseWarnings(const TableConfig& c) {
+  std::vector<std::string> out;
+  if (c.source != "wong-reece") return out;
+  for (double load : c.loads_N) {
+    const terra::SlipResponse r = terra::drivingSlipResponse(c.wheel, c.soil, load);
+    if (!(r.dp_drop_N > 0.01 * std::abs(r.dp_max_N))) continue;
+    char buf[640];
+    std::snprintf(buf, sizeof buf,
+                  "warning: %s, load %g N: DP peaks at i = %.2f (%.1f N) and then falls by %.1f N "
+                  "as slip rises to 0.99; measured DP rises with slip and levels off. At zero slip "
+                  "the rim has already slid j0 = %.2f mm = %.1f K, mobilising %.0f %% of the shear "
+                  "strength, so thrust cannot grow while theta_m's c2 term deepens the sinkage. "
+                  "Check shear_deformation_modulus_m and theta_m.c2 (wheel/soils/README.md)",
+                  c.soil_file.c_str(), load, r.slip_at_max, r.dp_max_N, r.dp_drop_N, 1e3 * r.j0_m,
+                  r.j0_over_K, 100 * (1 - std::exp(-r.j0_over_K)));
+    out.emplace_back(buf);
+  }
+  return out;
+}
+
 void writeTable(const TableConfig& c, const std::vector<TableRow>& rows) {
   std::ostringstream csv;
   csv << std::setprecision(10);

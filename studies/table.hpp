@@ -31,5 +31,9 @@ TableConfig loadTableConfig(const std::string& path);
 std::vector<TableRow> buildTable(const TableConfig& cfg);
 /// Writes CSV and JSON through temporary files, so a failed run leaves earlier output intact.
 void writeTable(const TableConfig& cfg, const std::vector<TableRow>& rows);
+/// For a Wong-Reece table: one warning per load whose DP falls by more than 1 % of its peak as
+/// driving slip rises (the literature's curves rise and level off), naming the soil and the
+/// cause when the shear is already mobilised at zero slip; empty when none.
+std::vector<std::string> slipResponseWarnings(const TableConfig& cfg);
 
 }  // namespace interlock::studies

@@ -138,4 +138,24 @@ WheelResult wongReece(const WheelParams& w, const SoilParams& s, double slip, do
   return r;
 }
 
+SlipResponse drivingSlipResponse(const WheelParams& w, const SoilParams& s, double load_N) {
+  SlipResponse out;
+  double best = -std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= 99; ++k) {
+    const double i = 0.01 * k;
+    const double dp = wongReece(w, s, i, load_N).drawbar_pull_N;
+    if (dp > best) {
+      best = dp;
+      out.slip_at_max = i;
+    }
+    out.dp_drop_N = std::max(out.dp_drop_N, best - dp);
+  }
+  out.dp_max_N = best;
+  const WheelResult z0 = wongReece(w, s, 0.0, load_N);
+  const double r = w.effectiveRadius();
+  out.j0_m = r * ((z0.theta1_rad - z0.theta2_rad) - (std::sin(z0.theta1_rad) - std::sin(z0.theta2_rad)));
+  out.j0_over_K = out.j0_m / s.K_m;
+  return out;
+}
+
 }  // namespace interlock::terra

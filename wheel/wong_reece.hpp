@@ -69,6 +69,20 @@ WheelResult wongReeceAtSinkage(const WheelParams& w, const SoilParams& s, double
 /// Equilibrium sinkage under the vertical load, then the forces there.
 WheelResult wongReece(const WheelParams& w, const SoilParams& s, double slip, double load_N);
 
+/// How DP responds to driving slip over [0, 0.99] (step 0.01) at one load: the literature's
+/// curves (Wong & Reece 1967; the MER and HIT single-wheel tests) rise with slip and level off.
+/// A soil whose K is small against the rim's kinematic slide at zero slip, j0 = r[(th1 - th2) -
+/// (sin th1 - sin th2)], mobilises its shear strength at i = 0; the slip-sinkage of theta_m's
+/// c2 term then makes DP fall with slip.
+struct SlipResponse {
+  double dp_max_N = 0;       ///< largest DP over the scan
+  double dp_drop_N = 0;      ///< largest fall of DP after a higher value at lower slip (>= 0)
+  double slip_at_max = 0;    ///< where DP peaks
+  double j0_m = 0;           ///< kinematic shear displacement at the exit angle at i = 0
+  double j0_over_K = 0;      ///< its ratio to K: shear mobilised 1 - exp(-j0/K) at zero slip
+};
+SlipResponse drivingSlipResponse(const WheelParams& w, const SoilParams& s, double load_N);
+
 /// Velocity ratio v / (r w) from slip (driving and braking definitions); +inf for i = -1.
 double velocityRatio(double slip);
 

@@ -344,6 +344,7 @@ int main(int argc, char** argv) {
         std::printf("%10.2f %7.3f %10.3f %11.3f %11.4f %6s\n", r.load_N, r.slip, r.dp_N,
                     1e3 * r.sinkage_m, r.torque_Nm, r.valid ? "yes" : "NO");
       std::printf("wrote %s and %s\n", cfg.csv_path.c_str(), cfg.json_path.c_str());
+      for (const auto& w : studies::slipResponseWarnings(cfg)) std::fprintf(stderr, "%s\n", w.c_str());
       return 0;
     }
     if (*bd) return studies::runBed(bedSpec(), bed_out);

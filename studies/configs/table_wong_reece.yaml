@@ -5,7 +5,7 @@ wheel:
   cleat_height_m: 0.005
   cleat_radius_factor: 0.0   # 1.0: rim + full cleat height as the effective radius
 source: wong-reece
-soil: ../../wheel/soils/mms_set_a.yaml
+soil: ../../wheel/soils/mms_default.yaml
 loads_N: [110]
 slips: [-0.5, -0.1, 0, 0.1, 0.3, 0.5, 0.7, 0.9, 0.99]
 output:

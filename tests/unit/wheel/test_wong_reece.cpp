@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "studies/config/soil_file.hpp"
@@ -63,7 +64,7 @@ TEST(WongReece, LargeWheelSinkageTendsToBekkersClosedForm) {
 }
 
 TEST(WongReece, EquilibriumCarriesTheLoad) {
-  for (const char* f : {"mms_set_a.yaml", "mms_set_b.yaml", "lunar_generic.yaml"}) {
+  for (const char* f : {"mms_default.yaml", "transcribed/mms_set_a.yaml", "transcribed/mms_set_b.yaml", "lunar_generic.yaml"}) {
     const SoilParams s = loadSoil(kSoils + f);
     for (double i : {-0.7, -0.2, 0.0, 0.1, 0.5, 0.99})
       for (double load : {50.0, 110.0, 200.0}) {
@@ -113,6 +114,43 @@ TEST(WongReece, DrawbarPullRisesMonotonicallyWithDrivingSlip) {
   }
 }
 
+// Every soil shipped as a default (wheel/soils/*.yaml; a new file is picked up without editing
+// this test) must give the literature's shape: DP rising with driving slip, never falling, at
+// the loads the examples use. "Never falls" allows 0.5 % of the peak: at the plateau (i > 0.9,
+// shear fully mobilised) the slip-sinkage moves DP by ~0.1 N either way.
+TEST(WongReece, EveryShippedSoilGivesDrawbarPullThatNeverFallsWithDrivingSlip) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(kSoils)) {
+    if (e.path().extension() != ".yaml") continue;
+    const SoilParams s = loadSoil(e.path().string());
+    ++n;
+    for (double load : {80.0, 110.0, 150.0}) {
+      const SlipResponse r = drivingSlipResponse(WheelParams{}, s, load);
+      EXPECT_LE(r.dp_drop_N, 0.005 * r.dp_max_N) << e.path() << " load " << load << ": peaks at i = " << r.slip_at_max;
+      EXPECT_GT(r.dp_max_N, wongReece(WheelParams{}, s, 0.0, load).drawbar_pull_N + 10)
+          << e.path() << ": DP must rise with slip, not start at its plateau";
+    }
+  }
+  EXPECT_GE(n, 2);
+}
+
+// Why the transcribed MMS sets are not defaults: their K is a fraction of the rim's kinematic
+// slide at zero slip, so the shear is mobilised at i = 0 and DP can only fall as the c2 term
+// deepens the sinkage. Set A's strength with the default's K and c2 does not fall.
+TEST(WongReece, TranscribedMmsSetsMobiliseTheirShearAtZeroSlipAndLoseDrawbarPullWithSlip) {
+  for (const char* f : {"transcribed/mms_set_a.yaml", "transcribed/mms_set_b.yaml"}) {
+    SoilParams s = loadSoil(kSoils + f);
+    const SlipResponse r = drivingSlipResponse(WheelParams{}, s, 110);
+    EXPECT_GT(r.j0_over_K, 3.0) << f;  // > 95 % of the strength mobilised at i = 0
+    EXPECT_GT(r.dp_drop_N, 0.2 * r.dp_max_N) << f;
+    EXPECT_LT(r.slip_at_max, 0.15) << f;
+  }
+  SoilParams a = loadSoil(kSoils + "transcribed/mms_set_a.yaml");
+  a.K_m = 1e-2;
+  a.c2 = 0.15;
+  EXPECT_EQ(drivingSlipResponse(WheelParams{}, a, 110).dp_drop_N, 0.0);
+}
+
 TEST(WongReece, BrakingPullsBackAndTorqueReverses) {
   const SoilParams s = loadSoil(kSoils + "lunar_generic.yaml");
   // Monotone while the shear is still mobilising; near the locked wheel (i -> -1) the shear is
@@ -136,7 +174,7 @@ TEST(WongReece, SlipDefinitionsRoundTripThroughTheVelocityRatio) {
 }
 
 TEST(WongReece, CleatEffectiveRadiusReducesSinkage) {
-  const SoilParams s = loadSoil(kSoils + "mms_set_a.yaml");
+  const SoilParams s = loadSoil(kSoils + "transcribed/mms_set_a.yaml");
   WheelParams w;
   w.cleat_height_m = 0.005;
   const double z0 = wongReece(w, s, 0.3, 110).sinkage_m;
@@ -146,12 +184,12 @@ TEST(WongReece, CleatEffectiveRadiusReducesSinkage) {
 }
 
 TEST(SoilFile, ShippedSoilsCarryProvenance) {
-  for (const char* f : {"mms_set_a.yaml", "mms_set_b.yaml", "lunar_generic.yaml"}) {
+  for (const char* f : {"mms_default.yaml", "transcribed/mms_set_a.yaml", "transcribed/mms_set_b.yaml", "lunar_generic.yaml"}) {
     const SoilParams s = loadSoil(kSoils + f);
     EXPECT_FALSE(s.provenance.empty()) << f;
     EXPECT_FALSE(s.caveats.empty()) << f;
   }
-  const SoilParams a = loadSoil(kSoils + "mms_set_a.yaml");
+  const SoilParams a = loadSoil(kSoils + "transcribed/mms_set_a.yaml");
   EXPECT_EQ(a.form, SoilParams::Form::ReeceKeq);
   EXPECT_DOUBLE_EQ(a.pressureModulus(0.16), 1.41e5 / std::pow(0.16, 0.89));
 }

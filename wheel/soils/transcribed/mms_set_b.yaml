@@ -3,6 +3,8 @@ provenance: >-
   Same source as set A (D. Melanz's public wheel-soil model code accompanying Jayakumar et al.
   2014, J. Terramechanics 54:37-57), second parameter set; via shared/reference/soils.md.
 caveats: >-
+  Kept as transcribed, not as a default: with these values DP falls as driving slip rises
+  (docs/wong_reece_soils.md), unlike the measured curves; mms_default.yaml is the shipped soil.
   Unconfirmed as the paper's fitted values. The plate width inside k_eq is not stated; taken as
   the wheel width (b_plate_m: 0).
 cohesion_Pa: 139

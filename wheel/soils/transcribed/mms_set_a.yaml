@@ -7,6 +7,8 @@ provenance: >-
   which compares Wong-Reece predictions with single-wheel measurements from the same laboratory
   as the reference paper. Transcribed from interlock's shared/reference/soils.md.
 caveats: >-
+  Kept as transcribed, not as a default: with these values DP falls as driving slip rises
+  (docs/wong_reece_soils.md), unlike the measured curves; mms_default.yaml is the shipped soil.
   That these are that paper's fitted values is likely but not confirmed. Spreads (1 sigma):
   phi +-2.88 deg, c +-415 Pa, K +-7.5e-5 m, k_eq +-1.3e4 Pa, n +-0.14. The plate width inside
   k_eq is not stated; interlock takes it as the wheel width (b_plate_m: 0), so

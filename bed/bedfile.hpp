@@ -32,7 +32,12 @@ LoadedBed readBedFile(const std::string& path, int threads = 1);
 
 /// The same container in memory (checkpoints of other runs reuse it).
 std::string packBed(const World& w, const std::string& meta);
-LoadedBed unpackBed(const std::string& bytes, const std::string& source, int threads = 1);
+/// The container's header (magic, version, size, checksum) around a payload: what packBed writes
+/// around a world; the fuzz tests use it to reach the payload parser past the checksum.
+std::string sealBedPayload(const std::string& payload);
+/// `fix` ends each error: what the user should do about a damaged file of this kind.
+LoadedBed unpackBed(const std::string& bytes, const std::string& source, int threads,
+                    const std::string& fix);
 
 /// Atomic file write: temp file in the same folder, then rename. Throws on failure.
 void writeFileAtomic(const std::string& path, const std::string& bytes);

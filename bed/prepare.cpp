@@ -6,10 +6,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <sstream>
 
+#include "bed/bedfile.hpp"
 #include "bed/measure.hpp"
+#include "shapes/binio.hpp"
 #include "shapes/rng.hpp"
 
 namespace interlock::bed {
@@ -274,10 +278,59 @@ void measureBed(const World& w, const BedSpec& spec, BedReport& rep) {
   rep.d_mean_m = rep.grains ? dm / rep.grains : 0;
 }
 
-std::unique_ptr<World> prepareBed(const BedSpec& spec, BedReport& rep, const Progress& prog) {
+namespace {
+constexpr std::uint32_t kLayerCheckpointVersion = 1;
+
+std::string packLayers(const World& w, const LayerCheckpoints& ck, int layers_done, double level,
+                       const BedReport& rep) {
+  binio::Writer m;
+  m.pod(kLayerCheckpointVersion);
+  m.str(ck.fingerprint);
+  m.pod(layers_done), m.pod(level), m.pod(rep.reached);
+  m.pod<std::uint64_t>(rep.layers.size());
+  for (const auto& L : rep.layers) {
+    m.pod(L.layer), m.pod(L.grains), m.pod(L.loose_packing), m.pod(L.friction), m.pod(L.packing);
+    m.pod(L.z_lo_m), m.pod(L.z_hi_m), m.pod(L.trials), m.pod(L.reached);
+    m.str(L.note);
+  }
+  return packBed(w, m.bytes());
+}
+
+// Returns the world and fills layers_done, level and rep from a checkpoint (bed-file checks
+// first: magic, version, size, checksum, each naming the file).
+std::unique_ptr<World> unpackLayers(const std::string& path, const LayerCheckpoints& ck, int threads, int& layers_done,
+                                    double& level, BedReport& rep) {
+  std::ifstream f(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  LoadedBed b = unpackBed(bytes, path, threads, "delete the layer checkpoint to prepare the bed afresh");
+  binio::Reader r(b.meta.data(), b.meta.size(), path);
+  r.section("bed layer checkpoint");
+  if (r.pod<std::uint32_t>() != kLayerCheckpointVersion)
+    r.fail("layer checkpoint version differs from this build's; delete it to prepare the bed afresh");
+  if (r.str() != ck.fingerprint)
+    r.fail("layer checkpoint was written for another bed spec; restore the config or delete the checkpoint to "
+           "prepare the bed afresh");
+  layers_done = r.pod<int>();
+  level = r.pod<double>();
+  rep.reached = r.pod<bool>();
+  const auto n = r.pod<std::uint64_t>();
+  if (n != static_cast<std::uint64_t>(layers_done)) r.fail("layer count disagrees with the layers done (damaged checkpoint)");
+  for (std::uint64_t k = 0; k < n; ++k) {
+    LayerReport L{};
+    L.layer = r.pod<int>(), L.grains = r.pod<int>(), L.loose_packing = r.pod<double>(), L.friction = r.pod<double>();
+    L.packing = r.pod<double>(), L.z_lo_m = r.pod<double>(), L.z_hi_m = r.pod<double>(), L.trials = r.pod<int>();
+    L.reached = r.pod<bool>();
+    L.note = r.str();
+    rep.layers.push_back(L);
+  }
+  return std::move(b.world);
+}
+}  // namespace
+
+std::unique_ptr<World> prepareBed(const BedSpec& spec, BedReport& rep, const Progress& prog,
+                                  const LayerCheckpoints& ck) {
   spec.validate("bed '" + spec.name + "'");
   const auto t0 = std::chrono::steady_clock::now();
-  auto w = makeBedBox(spec);
   const double d = spec.grain.size.d_m;
   const int per_layer = spec.grainsPerLayer();
   const double sample = d / 8;
@@ -286,7 +339,15 @@ std::unique_ptr<World> prepareBed(const BedSpec& spec, BedReport& rep, const Pro
   auto say = [&](const std::string& s) {
     if (prog.line) prog.line(s);
   };
-  for (int k = 0; k < spec.layers; ++k) {
+  int first_layer = 0;
+  std::unique_ptr<World> w;
+  if (ck.resume && !ck.path.empty() && std::ifstream(ck.path).good()) {
+    w = unpackLayers(ck.path, ck, spec.threads, first_layer, level, rep);
+    say("resuming from " + ck.path + " after layer " + std::to_string(first_layer) + "/" + std::to_string(spec.layers));
+  } else {
+    w = makeBedBox(spec);
+  }
+  for (int k = first_layer; k < spec.layers; ++k) {
     const int mat = w->addMaterial(soil(spec, spec.settle_friction));
     double top = 0;
     for (int i = 0; i < static_cast<int>(w->state().size()); ++i) top = std::max(top, grainTop(*w, i));
@@ -397,6 +458,10 @@ std::unique_ptr<World> prepareBed(const BedSpec& spec, BedReport& rep, const Pro
     }
     rep.layers.push_back(L);
     level = z_hi;  // windows tile the bed: the next starts where this one ends
+    // A checkpoint only between layers: a killed run loses at most the layer in progress. The
+    // world is saved as it is now, so the next layer starts from the same bits whether or not
+    // the run was stopped here.
+    if (!ck.path.empty() && k + 1 < spec.layers) writeFileAtomic(ck.path, packLayers(*w, ck, k + 1, level, rep));
   }
   // The run friction for every grain (materials 1..layers); the walls keep theirs.
   for (int m = 1; m < w->numMaterials(); ++m) {

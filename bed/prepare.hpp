@@ -106,6 +106,17 @@ struct Progress {
   std::function<void(const std::string&)> line;  ///< progress lines (stderr in the CLI)
 };
 
+/// Layer checkpoints of a bed preparation. With a path, the world and the report so far are
+/// written there (atomically, bed-file container) after every finished layer; with `resume`
+/// and the file present, preparation continues after its last layer, bit for bit as if never
+/// stopped. `fingerprint` (the spec as text) must match the checkpoint's, else the file is
+/// refused with the fix. The caller removes the file once the bed is written.
+struct LayerCheckpoints {
+  std::string path;
+  std::string fingerprint;
+  bool resume = false;
+};
+
 /// Builds the box world (floor at z = 0, walls at x = 0, L and y = 0, W) with no grains yet.
 std::unique_ptr<World> makeBedBox(const BedSpec& spec);
 /// Adds `n` grains of the spec on a loose lattice between z_lo and upward; class draws and
@@ -114,7 +125,8 @@ int depositGrains(World& w, const BedSpec& spec, int n, double z_lo_m, int mat, 
 /// Runs until at rest (see BedSpec::rest_energy) or max_settle_time_s; returns steps taken.
 long settle(World& w, const BedSpec& spec, const Progress& prog = {});
 /// The layered closed loop. The returned world has every grain at run_friction.
-std::unique_ptr<World> prepareBed(const BedSpec& spec, BedReport& report, const Progress& prog = {});
+std::unique_ptr<World> prepareBed(const BedSpec& spec, BedReport& report, const Progress& prog = {},
+                                  const LayerCheckpoints& ck = {});
 /// The bed's surface height map: cells of one grain size over the whole box floor.
 HeightMap bedHeightMap(const World& w, const BedSpec& spec);
 /// Its mean over the interior (cell centres one grain size or more from the side walls) [m].

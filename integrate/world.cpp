@@ -683,7 +683,7 @@ void World::guard(int first) {
        << ". Try a smaller time step: dt = " << 0.5 * dt_ << " s (now " << dt_
        << " s; the smallest Rayleigh time is " << minRayleighTime() << " s, and "
        << cfg_.dt_safety << " of it is " << suggestTimeStep() << " s).";
-    throw InstabilityError(os.str());
+    throw InstabilityError(os.str(), steps_, t_, i, what);
   };
   // `first` is the first bad particle, found by the step's last pass (n: none).
   if (first < n) {

@@ -19,8 +19,16 @@
 namespace interlock {
 
 /// Raised when a run goes unstable; the message names the step, the particle and a time step.
+/// A run gone unstable. what() is the whole message (step, time, particle, cause, the likely
+/// fix); the parts are kept so that a caller who knows more (the wheel rig: where the wheel is)
+/// can name a better cause.
 struct InstabilityError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  InstabilityError(const std::string& message, long step_, double time_s_, int particle_, std::string symptom_)
+      : std::runtime_error(message), step(step_), time_s(time_s_), particle(particle_), symptom(std::move(symptom_)) {}
+  long step;
+  double time_s;
+  int particle;
+  std::string symptom;  ///< e.g. "overlap 0.25 of the grain size (with plane wall 0) exceeds ..."
 };
 
 enum class NormalModel { Hertz, Linear };

@@ -134,16 +134,18 @@ bool runPlot(const std::string& script, const std::vector<std::string>& args) {
   return rc == 0;
 }
 
-int runBed(const bed::BedSpec& spec, const std::string& out) {
+int runBed(const bed::BedSpec& spec, const std::string& out, bool resume) {
   std::filesystem::create_directories(out);
   std::cerr << "interlock bed '" << spec.name << "': " << spec.layers << " layers of " << spec.grainsPerLayer() << " "
             << bed::grainKindName(spec.grain.kind) << " grains (d_eq " << spec.grain.size.d_m * 1e3
             << " mm), target packing " << spec.target_packing << " +- " << spec.tolerance << ", " << spec.threads
             << " threads\n";
   bed::BedReport rep;
-  auto w = bed::prepareBed(spec, rep, stderrProgress(spec.layers));
+  const bed::LayerCheckpoints ck{out + "/bed.ilck", json::parse(bedSpecJson(spec)).dump(), resume};
+  auto w = bed::prepareBed(spec, rep, stderrProgress(spec.layers), ck);
   const std::string meta = bedReportJson(spec, rep);
   bed::writeBedFile(out + "/bed.ilbed", *w, meta);
+  std::filesystem::remove(ck.path);
   writeText(out + "/bed.json", meta + "\n");
   const double d = spec.grain.size.d_m;
   // Packing profile with depth (interior, one grain size from the walls) and the height map.

@@ -21,7 +21,8 @@ bed::Progress stderrProgress(int layers);
 
 /// interlock bed: prepares, writes <out>/bed.ilbed, bed.json, profile.csv, heightmap.csv,
 /// section_packing.png, section_force.png and bed_*.vtk. Returns 0, or 5 if a layer missed.
-int runBed(const bed::BedSpec& spec, const std::string& out_dir);
+/// Layer checkpoints go to out_dir/bed.ilck; with `resume` a killed run continues from it.
+int runBed(const bed::BedSpec& spec, const std::string& out_dir, bool resume = false);
 
 /// Runs a plot script from studies/ with /usr/bin/python3; false (and a warning) if it fails.
 bool runPlot(const std::string& script, const std::vector<std::string>& args);

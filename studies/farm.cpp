@@ -5,7 +5,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -86,9 +88,18 @@ class LocalFarm final : public Farm {
       kids.push_back(pid);
     }
     bool died = false;
-    for (pid_t p : kids) {
+    // Reap workers in the order they end, not the order they started: a worker killed while
+    // others wait on its work (a bed it was preparing) must stop being a zombie at once, so that
+    // their liveness check (kill(pid, 0) == ESRCH) sees it is gone instead of waiting forever.
+    for (size_t left = kids.size(); left > 0;) {
       int st = 0;
-      waitpid(p, &st, 0);
+      const pid_t p = waitpid(-1, &st, 0);
+      if (p < 0) {
+        if (errno == EINTR) continue;
+        break;
+      }
+      if (std::find(kids.begin(), kids.end(), p) == kids.end()) continue;
+      --left;
       if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
         died = true;
         std::fprintf(stderr, "[%s] a worker process ended abnormally (%s %d)\n", what.c_str(),

@@ -193,6 +193,25 @@ MeasuredData readMeasured(const std::string& path) {
                         "' is not a count of repeated runs (an integer >= 1); drop the line if each row is one run");
     d.runs = static_cast<int>(v);
   }
+  // Units the header names but the values contradict (a sinkage column in metres holding
+  // millimetres, DP in N holding kN): refused, naming the column and the likely unit.
+  const int sink_col = d.has_sinkage ? col["sinkage"].first : -1;
+  const bool sink_mm = d.has_sinkage && header[sink_col] == "sinkage_mm";
+  double max_sink = 0;
+  for (const auto& p : d.points) max_sink = std::max(max_sink, std::abs(p.sinkage_m));
+  for (const auto& p : d.points) {
+    const int at = seen[p.slip];
+    if (d.has_sinkage && std::abs(p.sinkage_m) > 0.5)
+      fail(at, "column '" + header[sink_col] + "': sinkage " + std::to_string(p.sinkage_m) +
+                   " m is more than half a metre: the values look like millimetres; name the column sinkage_mm");
+    if (d.has_dp && std::abs(p.dp_N) > 10 * d.load_N)
+      fail(at, "column '" + header[col["dp"].first] + "': |DP| " + std::to_string(p.dp_N) + " N is over 10x the load " +
+                   std::to_string(d.load_N) + " N: check the unit (dp_N or dp_kN) and the metadata load_N");
+  }
+  if (sink_mm && max_sink > 0 && max_sink < 1e-4)
+    throw ConfigError(path + ": column 'sinkage_mm': every sinkage is below 0.1 mm (largest " +
+                      std::to_string(max_sink * 1e3) + " mm): the values look like metres; name the column sinkage_m");
+  // Rows in any order are accepted; they are used sorted by slip.
   std::sort(d.points.begin(), d.points.end(), [](auto& a, auto& b) { return a.slip < b.slip; });
   return d;
 }

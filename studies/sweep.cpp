@@ -345,7 +345,7 @@ std::vector<VariantResult> runPlan(const SweepPlan& plan, Farm& farm) {
     c.bed_file.clear();
     c.out_dir = dir;
     try {
-      ensureBed(c);
+      ensureBed(c, true);  // like its cases, a sweep's bed continues from its layer checkpoint
     } catch (const std::exception& e) {
       std::cerr << "[bed " << dir << "] failed: " << e.what() << "\n";
       bed::writeFileAtomic(state, std::string("failed: ") + e.what() + "\n");
@@ -354,15 +354,22 @@ std::vector<VariantResult> runPlan(const SweepPlan& plan, Farm& farm) {
     bed::writeFileAtomic(state, "ready\n");
     return true;
   };
+  // A state written before this run started is a killed or failed earlier run's: this run's bed
+  // task (taken before any case) rewrites it, so a case waits instead of failing on it.
+  const auto run_start = fs::file_time_type::clock::now();
   auto waitForBed = [&](const SweepVariant& v, const char* label) {
     if (v.bed_dir.empty()) return;
     bool said = false;
     for (;;) {
-      std::ifstream f(v.bed_dir + "/state");
+      const std::string sf = v.bed_dir + "/state";
+      std::ifstream f(sf);
       std::string word, who;
       long pid = 0;
       f >> word >> who >> pid;
       if (word == "ready") return;
+      std::error_code ec;
+      const auto written = fs::last_write_time(sf, ec);
+      if (ec || written < run_start) word.clear();  // no state yet, or an earlier run's
       if (word == "failed:") throw std::runtime_error("its bed " + v.bed_dir + " failed (see " + v.bed_dir + "/state)");
       if (word == "preparing" && who == host && pid > 0 && kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)
         throw std::runtime_error("the process preparing its bed " + v.bed_dir + " has died; rerun the sweep");

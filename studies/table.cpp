@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "bed/bedfile.hpp"
 #include "studies/config/soil_file.hpp"
 #include "studies/config/yaml_check.hpp"
 
@@ -28,14 +29,7 @@ std::string relativeTo(const std::string& config, const std::string& p) {
 void atomicWrite(const std::string& path, const std::string& text) {
   const fs::path p(path);
   if (p.has_parent_path()) fs::create_directories(p.parent_path());
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp);
-    if (!f) throw ConfigError(path + ": cannot write (check the output folder)");
-    f << text;
-    if (!f) throw ConfigError(path + ": write failed (disk full?)");
-  }
-  fs::rename(tmp, path);
+  bed::writeFileAtomic(path, text);
 }
 }  // namespace
 

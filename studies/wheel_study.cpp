@@ -62,7 +62,7 @@ CaseResult readCaseSummary(const std::string& dir) {
   return r;
 }
 
-std::string ensureBed(const WheelRunConfig& c) {
+std::string ensureBed(const WheelRunConfig& c, bool resume) {
   if (!c.bed_file.empty()) {
     bed::readBedFile(c.bed_file, 1);  // validate now: a bad file is named before any run starts
     return c.bed_file;
@@ -85,9 +85,11 @@ std::string ensureBed(const WheelRunConfig& c) {
   bed::BedSpec s = c.bed_spec;
   s.threads = c.threads;
   bed::BedReport rep;
-  auto w = bed::prepareBed(s, rep, stderrProgress(s.layers));
+  const bed::LayerCheckpoints ck{c.out_dir + "/bed.ilck", want, resume};
+  auto w = bed::prepareBed(s, rep, stderrProgress(s.layers), ck);
   bed::writeBedFile(path, *w, bedReportJson(s, rep));
   bed::writeFileAtomic(c.out_dir + "/bed.json", bedReportJson(s, rep) + "\n");
+  fs::remove(ck.path);
   std::cerr << "interlock wheel: bed ready: " << rep.grains << " grains, packing " << rep.packing << " in "
             << timeText(rep.wall_s) << "\n";
   return path;
@@ -221,15 +223,21 @@ CaseResult runWheelCase(const WheelRunConfig& c, const std::string& bed_path, do
                       std::max(0.0, zc - 1.8 * R), zc - 0.3 * R, bed::SectionColour::ContactForce, 900,
                       {{xc, zc, R}, {xc, zc, p.geometry.outerRadius()}});
   }
-  bed::writeFileAtomic(dir + "/summary.json", caseJson(r, c) + "\n");
-  runPlot("plot_wheel.py", {dir + "/series.csv", dir + "/summary.json", dir + "/timeseries.png"});
+  // summary.json last, the checkpoint removed right after: a case counts as finished when it has
+  // a summary and no checkpoint, so a run killed anywhere before this point resumes from its
+  // checkpoint and writes every output again. The plot reads the summary from a temporary copy.
+  const std::string summary = caseJson(r, c) + "\n";
+  bed::writeFileAtomic(dir + "/summary.plot.json", summary);
+  runPlot("plot_wheel.py", {dir + "/series.csv", dir + "/summary.plot.json", dir + "/timeseries.png"});
+  fs::remove(dir + "/summary.plot.json");
+  bed::writeFileAtomic(dir + "/summary.json", summary);
   fs::remove(ck);
   return r;
 }
 
 int runWheelSweep(const WheelRunConfig& c, bool resume) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::string bed_path = ensureBed(c);
+  const std::string bed_path = ensureBed(c, resume);
   const auto t_cases = std::chrono::steady_clock::now();
   int ran = 0;
   std::vector<CaseResult> res;

@@ -23,7 +23,7 @@ struct CaseResult {
 
 /// Loads the bed file, or prepares the bed spec once and caches it as <out>/bed.ilbed (reused
 /// when its stored spec equals this one). Returns the bed path.
-std::string ensureBed(const WheelRunConfig& c);
+std::string ensureBed(const WheelRunConfig& c, bool resume = false);
 
 /// Runs one case into `dir` (resuming from dir/checkpoint.ilck when resume is set).
 CaseResult runWheelCase(const WheelRunConfig& c, const std::string& bed_path, double slip, double omega,

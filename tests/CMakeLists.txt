@@ -77,7 +77,39 @@ add_test(NAME cli.diagnose_outputs_shared_runs_and_bad_input COMMAND ${CMAKE_COM
 set_tests_properties(cli.diagnose_outputs_shared_runs_and_bad_input PROPERTIES LABELS regression TIMEOUT 1200)
 # Science tier: hidden effects end to end on simulator-made data (rolling resistance, a size
 # distribution no candidate has, none); ~10 min on 2 cores. `ctest -L science` runs it alone.
+# Kill tier (label `kill`, ~2.5 min): SIGKILL in the middle of checkpoint, bed and result writes
+# (injected), at random times and on one MPI rank; every resumed run must end byte-identical to an
+# uninterrupted one; damaged checkpoints are refused; a full disk stops the run cleanly.
+find_program(BASH bash REQUIRED)
+add_test(NAME kill.resumed_runs_match_uninterrupted_ones_byte_for_byte COMMAND ${BASH}
+  ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.sh ${CLI} ${CMAKE_CURRENT_BINARY_DIR}/kill_case ${INTERLOCK_MPIEXEC})
+set_tests_properties(kill.resumed_runs_match_uninterrupted_ones_byte_for_byte PROPERTIES LABELS kill TIMEOUT 900 COST 5000)
 add_test(NAME science.diagnose_names_hidden_effects_end_to_end COMMAND ${CMAKE_COMMAND}
   -DCMD=${CLI} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/science_case -P ${CMAKE_CURRENT_SOURCE_DIR}/science_hidden_effects.cmake)
 # COST: start it first, so the rest of the suite runs beside it rather than after it.
 set_tests_properties(science.diagnose_names_hidden_effects_end_to_end PROPERTIES LABELS science TIMEOUT 2400 COST 10000)
+
+# Fuzz targets (tests/fuzz/): in this build, a replay program runs each target's kept corpus
+# (seeds from the shipped examples + every crasher found) as a regression test; with
+# -DINTERLOCK_FUZZ=ON (clang) the same targets link libFuzzer (tests/fuzz/run_fuzz.sh).
+set(INTERLOCK_FUZZ_TARGETS wheel_config bed_config sweep_config table_config calibrate_config soil measured_csv
+    stl_mesh obj_shape xyz_shape stl_shape contact_json bed_file bed_payload checkpoint_payload)
+if(INTERLOCK_FUZZ)
+  add_executable(interlock-fuzz fuzz/fuzz_targets.cpp)
+  target_link_options(interlock-fuzz PRIVATE -fsanitize=fuzzer)
+  set(fuzz_exe interlock-fuzz)
+else()
+  add_executable(interlock-fuzz-replay fuzz/fuzz_targets.cpp fuzz/fuzz_replay.cpp)
+  set(fuzz_exe interlock-fuzz-replay)
+endif()
+target_link_libraries(${fuzz_exe} PRIVATE interlock_studies)
+target_include_directories(${fuzz_exe} PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(${fuzz_exe} PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(NOT INTERLOCK_FUZZ)
+  foreach(t ${INTERLOCK_FUZZ_TARGETS})
+    add_test(NAME fuzz_corpus.${t}_inputs_give_named_errors_never_crashes
+      COMMAND interlock-fuzz-replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${t})
+    set_tests_properties(fuzz_corpus.${t}_inputs_give_named_errors_never_crashes PROPERTIES LABELS regression
+      ENVIRONMENT "INTERLOCK_FUZZ_TARGET=${t};OMP_WAIT_POLICY=PASSIVE")
+  endforeach()
+endif()

@@ -2,6 +2,7 @@
 #include "wheel/rig.hpp"
 
 #include <algorithm>
+#include <sstream>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -133,7 +134,28 @@ void Rig::stepOnce() {
   MeshWall& M = w_->mesh(mesh_);
   M.velocity = Vec3(f * p_.carriageSpeed(), 0, vz_);
   M.omega = Vec3(0, f * p_.omega_rad_s, 0);
-  w_->step(1);
+  try {
+    w_->step(1);
+  } catch (const InstabilityError& e) {
+    // A grain crushed between the wheel and the floor looks like a time-step problem to the
+    // world (an overlap beyond the bound), but a smaller step only delays it: the bed is too
+    // shallow for the sinkage. Name that when the wheel's lowest point is near the floor.
+    const double d = p_.grain_size_m, bottom = M.X.position_m.z() - p_.geometry.outerRadius();
+    if (bottom < 3 * d) {
+      const double surface = undisturbedSurface(M.X.position_m.x());
+      const double sink = surface - bottom;
+      std::ostringstream os;
+      os.precision(3);
+      os << "unstable at step " << e.step << " (t = " << e.time_s << " s), particle " << e.particle << ": "
+         << e.symptom << ". The wheel has reached the floor: its lowest point is " << 1e3 * bottom
+         << " mm above it, under 3 grain sizes (d = " << 1e3 * d << " mm), after " << 1e3 * sink
+         << " mm of sinkage into a bed " << 1e3 * surface << " mm deep, so grains are crushed between wheel and floor "
+         << "and a smaller time step will not help. Use a bed at least " << 1e3 * (sink + 5 * d)
+         << " mm deep (the sinkage plus 5 grain sizes), a lighter load, or a shorter drive.";
+      throw InstabilityError(os.str(), e.step, e.time_s, e.particle, e.symptom);
+    }
+    throw;
+  }
   ++steps_;
   const double h = w_->dt();
   const WallLoad& F = w_->meshLoad(mesh_);
@@ -290,7 +312,7 @@ std::string Rig::checkpoint() const {
 }
 
 std::unique_ptr<Rig> Rig::resume(const std::string& bytes, const std::string& src, const RigParams& p, int threads) {
-  auto b = bed::unpackBed(bytes, src, threads);
+  auto b = bed::unpackBed(bytes, src, threads, "delete the checkpoint to run this case afresh (the bed is not affected)");
   binio::Reader r(b.meta.data(), b.meta.size(), src);
   r.section("rig state");
   if (r.pod<std::uint32_t>() != kRigVersion) r.fail("rig state version differs from this build's; start the run again");

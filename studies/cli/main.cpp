@@ -103,6 +103,8 @@ int main(int argc, char** argv) {
   };
   auto* bd = app.add_subcommand("bed", "prepare a test bed: layered settling to a target packing density");
   bedOptions(bd, "out/bed");
+  bool bed_resume = false;
+  bd->add_flag("--resume", bed_resume, "continue from the layer checkpoint OUT/bed.ilck of a killed run");
   auto* bf3 = app.add_subcommand("bed-fig3", "packing reached vs settling friction per shape (Johnson et al. Fig. 3)");
   bedOptions(bf3, "out/fig3");
   bf3->add_option("--shapes", bed_shapes, "comma-separated shapes");
@@ -347,7 +349,7 @@ int main(int argc, char** argv) {
       for (const auto& w : studies::slipResponseWarnings(cfg)) std::fprintf(stderr, "%s\n", w.c_str());
       return 0;
     }
-    if (*bd) return studies::runBed(bedSpec(), bed_out);
+    if (*bd) return studies::runBed(bedSpec(), bed_out, bed_resume);
     if (*sw) {
       auto plan = studies::loadSweepConfig(sw_cfg);
       if (!sw_out.empty()) plan.out_dir = sw_out;

@@ -45,7 +45,8 @@ double Reader::number(const std::string& key, double lo, double hi, const std::s
   } catch (const YAML::Exception&) {
     fail(key, "expected a number in " + unit + ", got '" + node_[key].as<std::string>("?") + "'");
   }
-  if (!std::isfinite(v) || v < lo || v > hi) {
+  if (!std::isfinite(v)) fail(key, "is not a finite number (NaN or Inf); give a number in " + unit);
+  if (v < lo || v > hi) {
     std::ostringstream os;
     os << "value " << v << " " << unit << " is outside [" << lo << ", " << hi << "]";
     fail(key, os.str());

@@ -156,7 +156,7 @@ TEST(BedResume, SaveLoadContinueEqualsUninterruptedRunBitForBit) {
   a->step(4000);  // 39 ms: the lattice has collapsed onto the floor, contacts carry history
   const std::string bytes = packBed(*a, "{\"test\":1}");
   a->step(1500);
-  const auto b = unpackBed(bytes, "memory", 2);  // and at another thread count
+  const auto b = unpackBed(bytes, "memory", 2, "fix");  // and at another thread count
   EXPECT_EQ(b.meta, "{\"test\":1}");
   b.world->step(1500);
   EXPECT_GT(a->contactsPerParticle(), 0.3);  // the histories mattered
@@ -180,7 +180,7 @@ TEST(BedResume, FileRoundTripKeepsEveryBit) {
 namespace {
 std::string errorOf(const std::string& bytes) {
   try {
-    unpackBed(bytes, "bad.ilbed");
+    unpackBed(bytes, "bad.ilbed", 1, "FIX-IT");
   } catch (const BedFileError& e) {
     return e.what();
   }
@@ -202,7 +202,8 @@ TEST(BedFile, DamagedFilesAreClearErrors) {
   newer[8] = 7;  // format version 7
   const std::string e = errorOf(newer);
   EXPECT_NE(e.find("version 7"), std::string::npos);
-  EXPECT_NE(e.find("re-create"), std::string::npos);
+  EXPECT_NE(e.find("FIX-IT with this build"), std::string::npos);  // each error ends with the caller's fix
+  EXPECT_NE(errorOf(flipped).find("corrupt; FIX-IT"), std::string::npos);
   EXPECT_NE(errorOf(good).find("bad.ilbed"), 0u);  // no error for the good one
   EXPECT_EQ(errorOf(good), "");
 }
@@ -276,6 +277,42 @@ TEST(BedPrepare, SameSeedGivesTheSameBedAtOneAndTwoThreads) {
   EXPECT_EQ(w1->stateHash(), w2->stateHash());
   EXPECT_EQ(r1.layers[0].friction, r2.layers[0].friction);
   EXPECT_GE(r1.layers[0].trials, 1);
+}
+
+// A preparation stopped after layer 1 (its checkpoint is what a killed run leaves) and resumed
+// ends in the same bits as one never stopped, with the same per-layer report; the closed loop's
+// trials (snapshots, restores) sit inside the checkpointed span.
+TEST(BedPrepare, ResumedFromALayerCheckpointGivesTheSameBed) {
+  BedSpec s = smallSpec(2, 0.62, 1);
+  s.max_trials = 2;
+  const std::string ck = testing::TempDir() + "/layers.ilck";
+  std::remove(ck.c_str());
+  BedReport r1, r2;
+  auto w1 = prepareBed(s, r1, {}, LayerCheckpoints{ck, "spec A", false});
+  ASSERT_TRUE(std::ifstream(ck).good());  // written after layer 1 (the caller removes it at the end)
+  std::vector<std::string> said;
+  Progress p;
+  p.line = [&](const std::string& l) { said.push_back(l); };
+  auto w2 = prepareBed(s, r2, p, LayerCheckpoints{ck, "spec A", true});
+  ASSERT_FALSE(said.empty());
+  EXPECT_NE(said.front().find("resuming from"), std::string::npos) << said.front();
+  EXPECT_NE(said.front().find("after layer 1/2"), std::string::npos) << said.front();
+  EXPECT_EQ(w1->stateHash(), w2->stateHash());
+  EXPECT_EQ(packBed(*w1, ""), packBed(*w2, ""));
+  ASSERT_EQ(r2.layers.size(), 2u);
+  EXPECT_EQ(r1.layers[0].friction, r2.layers[0].friction);
+  EXPECT_EQ(r1.layers[0].packing, r2.layers[0].packing);
+  EXPECT_EQ(r1.packing, r2.packing);
+  // A checkpoint of another spec is refused, naming the file and the fix.
+  try {
+    BedReport r3;
+    prepareBed(s, r3, {}, LayerCheckpoints{ck, "spec B", true});
+    FAIL() << "a checkpoint of another spec was used";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("layers.ilck"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("another bed spec"), std::string::npos) << e.what();
+  }
+  std::remove(ck.c_str());
 }
 
 TEST(BedPrepare, BadSpecNamesTheFieldAndTheFix) {

@@ -91,6 +91,24 @@ TEST(MeasuredData, BadFilesNameTheLineColumnAndFix) {
   EXPECT_NE(errorOf("short.csv", H + "slip,dp_N,dp_sd_N,sinkage_m,sinkage_sd_m\n0,1,1\n").find("3 values for 5 columns"),
             std::string::npos);
   EXPECT_NE(errorOf("missing.csv", "").find("no header row"), std::string::npos);
+  EXPECT_NE(errorOf("empty_cell.csv", H + "slip,dp_N,dp_sd_N,sinkage_m,sinkage_sd_m\n0.1,,1,0.01,0.001\n")
+                .find("column 'dp_N': '' is not a number"),
+            std::string::npos);
+  EXPECT_NE(errorOf("inf.csv", H + "slip,dp_N,dp_sd_N,sinkage_m,sinkage_sd_m\n0.1,inf,1,0.01,0.001\n")
+                .find("column 'dp_N': 'inf' is not a number"),
+            std::string::npos);
+  // Units the header names but the values contradict.
+  EXPECT_NE(errorOf("mm_as_m.csv", H + "slip,dp_N,dp_sd_N,sinkage_m,sinkage_sd_m\n0.1,10,1,15,1\n")
+                .find("line 7: column 'sinkage_m': sinkage 15.000000 m is more than half a metre: the values look like "
+                      "millimetres; name the column sinkage_mm"),
+            std::string::npos);
+  EXPECT_NE(errorOf("m_as_mm.csv", H + "slip,dp_N,dp_sd_N,sinkage_mm,sinkage_sd_mm\n0.1,10,1,0.015,0.001\n0.3,12,1,0.02,0.001\n")
+                .find("column 'sinkage_mm': every sinkage is below 0.1 mm (largest 0.020000 mm): the values look like "
+                      "metres; name the column sinkage_m"),
+            std::string::npos);
+  EXPECT_NE(errorOf("n_as_kn.csv", H + "slip,dp_kN,dp_sd_N,sinkage_m,sinkage_sd_m\n0.1,25,1,0.01,0.001\n")
+                .find("line 7: column 'dp_kN': |DP| 25000.000000 N is over 10x the load"),
+            std::string::npos);
   try {
     readMeasured("/no/such/file.csv");
     FAIL();

@@ -63,3 +63,28 @@ expect_config_error(bad2 "bed: {file: bed/bed.ilbed}\nrig: {slipz: [0.3]}\n" "sl
 expect_config_error(bad3 "bed: {file: no_such.ilbed}\n" "no_such.ilbed: cannot open the bed file")
 file(WRITE ${WORK}/corrupt.ilbed "ILBED\r\n\x1a junk")
 expect_config_error(bad4 "bed: {file: corrupt.ilbed}\n" "corrupt.ilbed")
+# A time step above the stability bound is refused with the bound.
+expect_config_error(bigdt "preset: quick\nbed:\n  preset: quick\n  run: {dt_safety: 0.8}\n"
+  "bigdt.yaml: field 'bed.run.dt_safety': value 0.8 .fraction of the Rayleigh time. is outside \\[0.01, 0.5\\]")
+# NaN and Inf anywhere are refused as not finite.
+expect_config_error(nan "bed: {file: bed/bed.ilbed}\nrig: {load_N: .nan}\n" "nan.yaml: field 'rig.load_N': is not a finite number")
+expect_config_error(inf "bed: {file: bed/bed.ilbed}\nrig: {drive_time_s: .inf}\n" "inf.yaml: field 'rig.drive_time_s': is not a finite number")
+# A heavy wheel on a one-layer bed digs to the floor: the stop names the floor and the bed depth
+# needed, not the time step.
+file(WRITE ${WORK}/floor.yaml "preset: quick
+bed:
+  preset: quick
+  bed: {name: shallow, length_m: 0.24, width_m: 0.1, depth_m: 0.02, layers: 1, closed_loop: false, seed: 3}
+  grain: {shape: sphere, equivalent_diameter_m: 0.01}
+wheel: {radius_m: 0.05, width_m: 0.06, cleats: 12, cleat_height_m: 0.003, segments: 48}
+rig: {slips: [0.9], load_N: 600, ramp_time_s: 0.02, spinup_time_s: 0.01, drive_time_s: 0.05, margin_m: 0.06, start_x_m: 0.06, output_interval_s: 0.002}
+output: {checkpoint_every_s: 0, vtk_snapshots: 0}
+threads: 1
+")
+execute_process(COMMAND ${CMD} wheel ${WORK}/floor.yaml --out ${WORK}/floor RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT err MATCHES "unstable at step [0-9]+ .*particle [0-9]+: overlap .*The wheel has reached the floor: its lowest point is .* mm above it.*Use a bed at least [0-9.]+ mm deep")
+  message(FATAL_ERROR "a wheel crushing grains on the floor was not named as such (${rc}): ${err}")
+endif()
+if(err MATCHES "smaller time step:")
+  message(FATAL_ERROR "the floor case still suggests a smaller time step: ${err}")
+endif()

@@ -11,6 +11,7 @@
 #include <map>
 #include <mutex>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -151,10 +152,15 @@ LoadedBed unpackBed(const std::string& bytes, const std::string& src, int thread
     return b;
   } catch (const binio::FormatError& e) {
     throw BedFileError(e.what());
+  } catch (const std::exception& e) {
+    // The checksum matched, yet the world cannot be rebuilt from it (a shape or mesh the loader
+    // refuses): a file written by another build, or damaged before it was sealed.
+    throw BedFileError(src + ": the stored world cannot be rebuilt (" + e.what() + "); " + fix);
   }
 }
 
 LoadedBed readBedFile(const std::string& path, int threads) {
+  if (std::filesystem::is_directory(path)) throw BedFileError(path + ": is a folder, not a bed file: give the path of bed.ilbed");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw BedFileError(path + ": cannot open the bed file: check the path");
   std::ostringstream ss;

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -12,6 +13,7 @@
 namespace interlock {
 
 TriangleMesh readStlMesh(const std::string& path, const StlOptions& opt) {
+  if (std::filesystem::is_directory(path)) throw ShapeError(path + ": is a folder, not an STL file (check the path)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ShapeError(path + ": cannot open the STL file (check the path)");
   const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

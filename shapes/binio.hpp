@@ -65,10 +65,19 @@ class Reader {
   T pod() {
     static_assert(std::is_trivially_copyable_v<T>);
     need(sizeof(T));
-    T v;
-    std::memcpy(&v, p_, sizeof(T));
-    p_ += sizeof(T);
-    return v;
+    if constexpr (std::is_same_v<T, bool>) {
+      // A bool's byte must be 0 or 1: any other value read straight into a bool is undefined
+      // behaviour (found by fuzzing), so it is refused as damage.
+      const unsigned char b = static_cast<unsigned char>(*p_);
+      if (b > 1) fail("a true/false field holds the byte " + std::to_string(b) + " (damaged file)");
+      ++p_;
+      return b == 1;
+    } else {
+      T v;
+      std::memcpy(&v, p_, sizeof(T));
+      p_ += sizeof(T);
+      return v;
+    }
   }
   std::string str() {
     const auto n = count(1);

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <numeric>
@@ -304,6 +305,7 @@ std::string extOf(const std::string& path) {
 ConvexPolyhedron readPolyhedronFile(const std::string& path, double scale) {
   if (!(scale > 0) || !std::isfinite(scale))
     throw ShapeError(path + ": scale must be a positive factor from file units to metres");
+  if (std::filesystem::is_directory(path)) throw ShapeError(path + ": is a folder, not a shape file (check the path)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ShapeError(path + ": cannot open the shape file (check the path)");
   std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

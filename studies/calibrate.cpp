@@ -53,7 +53,7 @@ CalibrationConfig loadCalibrationConfig(const std::string& path) {
   c.source = path;
   c.base = readBase(r, path);
   c.measured_path = relativeTo(path, r.text("measured"));
-  const MeasuredData m = readMeasured(c.measured_path);
+  const MeasuredData m = readMeasured(c.measured_path, path, "measured");
   if (r.has("fit_slips")) {
     c.fit_slips = distinctList(r, "fit_slips", -0.999, 1, "(slip)");
     for (double s : c.fit_slips)

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -64,6 +65,8 @@ std::string accepted(const Quantity& q) {
 }  // namespace
 
 MeasuredData readMeasured(const std::string& path) {
+  if (std::filesystem::is_directory(path))
+    throw ConfigError(path + ": is a folder, not a measured data file (check the path)");
   std::ifstream f(path);
   if (!f) throw ConfigError(path + ": cannot open the measured data file (check the path)");
   MeasuredData d;
@@ -214,6 +217,14 @@ MeasuredData readMeasured(const std::string& path) {
   // Rows in any order are accepted; they are used sorted by slip.
   std::sort(d.points.begin(), d.points.end(), [](auto& a, auto& b) { return a.slip < b.slip; });
   return d;
+}
+
+MeasuredData readMeasured(const std::string& path, const std::string& config, const std::string& field) {
+  try {
+    return readMeasured(path);
+  } catch (const ConfigError& e) {
+    throw ConfigError(std::string(e.what()) + " (measured data named in " + config + ", field '" + field + "')");
+  }
 }
 
 std::string measuredCsv(const MeasuredData& d) {

@@ -49,6 +49,9 @@ struct MeasuredData {
 /// Reads and validates; every error names the file, the line or column and the fix
 /// (std::runtime_error subclass yamlcheck::ConfigError).
 MeasuredData readMeasured(const std::string& path);
+/// The same for a file a config names: its errors also name the config and the field, so the
+/// user sees which config pointed at the bad file.
+MeasuredData readMeasured(const std::string& path, const std::string& config, const std::string& field);
 
 /// The CSV text of `d` (round-trips through readMeasured; SI columns).
 std::string measuredCsv(const MeasuredData& d);

@@ -189,6 +189,7 @@ BaseConfig readBase(const Reader& r, const std::string& path) {
   if (r.has("base")) {
     b.path = relativeTo(path, r.text("base"));
     b.text = b.path;
+    if (fs::is_directory(b.path)) r.fail("base", "'" + b.path + "' is a folder; give a wheel config file");
     try {
       b.node = YAML::LoadFile(b.path);
     } catch (const YAML::BadFile&) {
@@ -236,7 +237,7 @@ SweepPlan loadSweepConfig(const std::string& path) {
   if (r.has("omegas_rad_s")) base["rig"]["omegas_rad_s"] = r.numbers("omegas_rad_s", 1e-3, 100, "rad/s");
   if (r.has("measured")) {
     plan.measured_path = relativeTo(path, r.text("measured"));
-    readMeasured(plan.measured_path);  // a bad file is named before anything runs
+    readMeasured(plan.measured_path, path, "measured");  // a bad file is named before anything runs
   }
   struct Spec {
     std::string name;

@@ -9,6 +9,7 @@
 namespace interlock::yamlcheck {
 
 Reader Reader::load(const std::string& path) {
+  if (std::filesystem::is_directory(path)) throw ConfigError(path + ": is a folder, not a YAML file (check the path)");
   try {
     YAML::Node n = YAML::LoadFile(path);
     if (!n.IsMap()) throw ConfigError(path + ": expected a YAML mapping of fields at the top level");

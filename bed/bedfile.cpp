@@ -160,7 +160,8 @@ LoadedBed unpackBed(const std::string& bytes, const std::string& src, int thread
 }
 
 LoadedBed readBedFile(const std::string& path, int threads) {
-  if (std::filesystem::is_directory(path)) throw BedFileError(path + ": is a folder, not a bed file: give the path of bed.ilbed");
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw BedFileError(path + ": is a folder, not a bed file: give the path of bed.ilbed");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw BedFileError(path + ": cannot open the bed file: check the path");
   std::ostringstream ss;

@@ -13,7 +13,8 @@
 namespace interlock {
 
 TriangleMesh readStlMesh(const std::string& path, const StlOptions& opt) {
-  if (std::filesystem::is_directory(path)) throw ShapeError(path + ": is a folder, not an STL file (check the path)");
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ShapeError(path + ": is a folder, not an STL file (check the path)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ShapeError(path + ": cannot open the STL file (check the path)");
   const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -67,6 +68,28 @@ TriangleMesh readStlMesh(const std::string& path, const StlOptions& opt) {
       os << path << ": mesh is not closed: " << open << " edges belong to one triangle only (holes)";
       if (open) os << ", e.g. between " << verts[example.first].transpose() << " and " << verts[example.second].transpose();
       os << "; " << nonmanifold << " edges to more than two. Repair the mesh or set require_closed = false for an open wall";
+      throw ShapeError(os.str());
+    }
+    // Closed: every edge must be walked once each way (consistent winding), and the winding must
+    // face outward (positive signed volume); contacts take the outward normal from it.
+    std::map<std::pair<int, int>, int> directed;
+    for (const auto& t : tris)
+      for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
+    for (const auto& [e, c] : directed)
+      if (c > 1) {
+        std::ostringstream os;
+        os << path << ": triangles are wound inconsistently: the edge from " << verts[e.first].transpose() << " to "
+           << verts[e.second].transpose() << " is walked the same way by " << c
+           << " triangles; orient every face counter-clockwise seen from outside (e.g. MeshLab: Re-Orient all faces coherently)";
+        throw ShapeError(os.str());
+      }
+    double six_v = 0;
+    for (const auto& t : tris) six_v += verts[t[0]].dot(verts[t[1]].cross(verts[t[2]]));
+    if (!(six_v > 0)) {
+      std::ostringstream os;
+      os << path << ": mesh is inside-out (signed volume " << six_v / 6
+         << " m^3 <= 0: its faces are wound clockwise seen from outside, so their normals point in); "
+            "invert the face orientation (e.g. MeshLab: Invert Faces Orientation)";
       throw ShapeError(os.str());
     }
   }

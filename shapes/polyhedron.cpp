@@ -305,7 +305,8 @@ std::string extOf(const std::string& path) {
 ConvexPolyhedron readPolyhedronFile(const std::string& path, double scale) {
   if (!(scale > 0) || !std::isfinite(scale))
     throw ShapeError(path + ": scale must be a positive factor from file units to metres");
-  if (std::filesystem::is_directory(path)) throw ShapeError(path + ": is a folder, not a shape file (check the path)");
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ShapeError(path + ": is a folder, not a shape file (check the path)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ShapeError(path + ": cannot open the shape file (check the path)");
   std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

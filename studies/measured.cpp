@@ -65,7 +65,8 @@ std::string accepted(const Quantity& q) {
 }  // namespace
 
 MeasuredData readMeasured(const std::string& path) {
-  if (std::filesystem::is_directory(path))
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
     throw ConfigError(path + ": is a folder, not a measured data file (check the path)");
   std::ifstream f(path);
   if (!f) throw ConfigError(path + ": cannot open the measured data file (check the path)");

@@ -189,7 +189,8 @@ BaseConfig readBase(const Reader& r, const std::string& path) {
   if (r.has("base")) {
     b.path = relativeTo(path, r.text("base"));
     b.text = b.path;
-    if (fs::is_directory(b.path)) r.fail("base", "'" + b.path + "' is a folder; give a wheel config file");
+    std::error_code ec;
+    if (fs::is_directory(b.path, ec)) r.fail("base", "'" + b.path + "' is a folder; give a wheel config file");
     try {
       b.node = YAML::LoadFile(b.path);
     } catch (const YAML::BadFile&) {

@@ -105,11 +105,15 @@ endif()
 target_link_libraries(${fuzz_exe} PRIVATE interlock_studies)
 target_include_directories(${fuzz_exe} PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(${fuzz_exe} PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-if(NOT INTERLOCK_FUZZ)
-  foreach(t ${INTERLOCK_FUZZ_TARGETS})
-    add_test(NAME fuzz_corpus.${t}_inputs_give_named_errors_never_crashes
-      COMMAND interlock-fuzz-replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${t})
-    set_tests_properties(fuzz_corpus.${t}_inputs_give_named_errors_never_crashes PROPERTIES LABELS regression
-      ENVIRONMENT "INTERLOCK_FUZZ_TARGET=${t};OMP_WAIT_POLICY=PASSIVE")
-  endforeach()
-endif()
+# The kept corpus as regression tests: the replay program, or libFuzzer itself with -runs=0
+# (every input once, under its sanitizers) in the fuzz build.
+foreach(t ${INTERLOCK_FUZZ_TARGETS})
+  if(INTERLOCK_FUZZ)
+    set(replay ${fuzz_exe} -runs=0 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${t})
+  else()
+    set(replay ${fuzz_exe} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${t})
+  endif()
+  add_test(NAME fuzz_corpus.${t}_inputs_give_named_errors_never_crashes COMMAND ${replay})
+  set_tests_properties(fuzz_corpus.${t}_inputs_give_named_errors_never_crashes PROPERTIES LABELS regression
+    ENVIRONMENT "INTERLOCK_FUZZ_TARGET=${t};OMP_WAIT_POLICY=PASSIVE")
+endforeach()

@@ -9,7 +9,8 @@
 namespace interlock::yamlcheck {
 
 Reader Reader::load(const std::string& path) {
-  if (std::filesystem::is_directory(path)) throw ConfigError(path + ": is a folder, not a YAML file (check the path)");
+  std::error_code ec;  // a name too long for the filesystem is simply not a folder here
+  if (std::filesystem::is_directory(path, ec)) throw ConfigError(path + ": is a folder, not a YAML file (check the path)");
   try {
     YAML::Node n = YAML::LoadFile(path);
     if (!n.IsMap()) throw ConfigError(path + ": expected a YAML mapping of fields at the top level");
@@ -94,7 +95,8 @@ std::vector<double> Reader::numbers(const std::string& key, double lo, double hi
     } catch (const YAML::Exception&) {
       fail(key + "[" + std::to_string(i) + "]", "expected a number in " + unit);
     }
-    if (!std::isfinite(v) || v < lo || v > hi) {
+    if (!std::isfinite(v)) fail(key + "[" + std::to_string(i) + "]", "is not a finite number (NaN or Inf)");
+    if (v < lo || v > hi) {
       std::ostringstream os;
       os << "value " << v << " " << unit << " is outside [" << lo << ", " << hi << "]";
       fail(key + "[" + std::to_string(i) + "]", os.str());
@@ -106,6 +108,7 @@ std::vector<double> Reader::numbers(const std::string& key, double lo, double hi
 
 void Reader::onlyKeys(const std::set<std::string>& allowed) const {
   for (const auto& kv : node_) {
+    if (!kv.first.IsScalar()) fail("?", "a field name must be plain text (not a list, a map or a '?' key)");
     const std::string k = kv.first.as<std::string>();
     if (!allowed.count(k)) {
       std::string list;

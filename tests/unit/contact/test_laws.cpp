@@ -117,4 +117,38 @@ TEST(StlMesh, ClosedMeshLoadsOpenMeshAndWrongUnitsAreReported) {
   }
   o.require_closed = false;
   EXPECT_EQ(readStlMesh(q, o).triangles().size(), 1u);
+  o.require_closed = true;
+  // Every face flipped: closed but inside-out. One face flipped: wound inconsistently.
+  auto tetWith = [&](const std::string& name, bool flip_all, int flip_one) {
+    const std::string path = ::testing::TempDir() + name;
+    std::ofstream f(path);
+    const double v[4][3] = {{0, 0, 0}, {100, 0, 0}, {0, 100, 0}, {0, 0, 100}};
+    const int t[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+    f << "solid tet\n";
+    for (int i = 0; i < 4; ++i) {
+      const bool flip = flip_all || i == flip_one;
+      f << "facet normal 0 0 0\nouter loop\n";
+      for (int k = 0; k < 3; ++k) {
+        const int c = t[i][flip ? 2 - k : k];
+        f << "vertex " << v[c][0] << " " << v[c][1] << " " << v[c][2] << "\n";
+      }
+      f << "endloop\nendfacet\n";
+    }
+    f << "endsolid\n";
+    return path;
+  };
+  auto errorOf = [&](const std::string& path) {
+    try {
+      readStlMesh(path, o);
+    } catch (const ShapeError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string inside_out = errorOf(tetWith("inside_out.stl", true, -1));
+  EXPECT_NE(inside_out.find("inside_out.stl: mesh is inside-out (signed volume -0.000166"), std::string::npos) << inside_out;
+  EXPECT_NE(inside_out.find("invert the face orientation"), std::string::npos) << inside_out;
+  const std::string mixed = errorOf(tetWith("mixed.stl", false, 2));
+  EXPECT_NE(mixed.find("mixed.stl: triangles are wound inconsistently"), std::string::npos) << mixed;
+  EXPECT_EQ(errorOf(tetWith("good.stl", false, -1)), "");
 }

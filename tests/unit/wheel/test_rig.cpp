@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "bed/scenes.hpp"
+#include "contact/mesh_io.hpp"
 #include "wheel/geometry.hpp"
 #include "wheel/rig.hpp"
 
@@ -25,6 +26,21 @@ TEST(RigKinematics, CarriageSpeedGivesBackTheSetSlipDrivingAndBraking) {
   }
   p.slip = -1;
   EXPECT_THROW(p.validate("test"), std::invalid_argument);
+}
+
+// The parametric wheel, written as STL and read back, passes the checks a user's STL wheel must:
+// closed, consistently wound, outward (positive signed volume) — with and without cleats.
+TEST(WheelGeometry, ExportedStlIsClosedOutwardAndReadsBack) {
+  for (int cleats : {0, 31}) {
+    WheelGeometry g;
+    g.cleats = cleats;
+    const auto m = makeWheelMesh(g);
+    const std::string p = ::testing::TempDir() + "wheel" + std::to_string(cleats) + ".stl";
+    writeStl(p, *m, "wheel");
+    const TriangleMesh back = readStlMesh(p);
+    EXPECT_EQ(back.triangles().size(), m->triangles().size()) << cleats << " cleats";
+    std::remove(p.c_str());
+  }
 }
 
 TEST(WheelGeometry, MeshHasTheRimCleatsAndPatch) {

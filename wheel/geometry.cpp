@@ -111,12 +111,16 @@ std::shared_ptr<TriangleMesh> makeWheelMesh(const WheelGeometry& g) {
 void writeStl(const std::string& path, const TriangleMesh& m, const std::string& name) {
   std::ostringstream os;
   os.precision(9);
+  // Rounding residue below a picometre is written as 0: the rim's seam vertices at 0 and 2 pi
+  // (z = -2e-17 and 0) are then the same text, so a reader that welds by exact coordinates
+  // (readStlMesh, LIGGGHTS) sees a closed mesh.
+  auto c = [](double x) { return std::abs(x) < 1e-12 ? 0.0 : x; };
   os << "solid " << name << "\n";
   for (size_t i = 0; i < m.triangles().size(); ++i) {
     const Triangle tr = m.triangle(static_cast<int>(i));
     const Vec3 n = (tr.v[1] - tr.v[0]).cross(tr.v[2] - tr.v[0]).normalized();
-    os << " facet normal " << n.x() << " " << n.y() << " " << n.z() << "\n  outer loop\n";
-    for (const auto& p : tr.v) os << "   vertex " << p.x() << " " << p.y() << " " << p.z() << "\n";
+    os << " facet normal " << c(n.x()) << " " << c(n.y()) << " " << c(n.z()) << "\n  outer loop\n";
+    for (const auto& p : tr.v) os << "   vertex " << c(p.x()) << " " << c(p.y()) << " " << c(p.z()) << "\n";
     os << "  endloop\n endfacet\n";
   }
   os << "endsolid " << name << "\n";

@@ -12,7 +12,7 @@ cd "$(dirname "$0")/../.."
 BUDGET=${1:-60}
 shift || true
 BUILD=${INTERLOCK_FUZZ_BUILD:-build-fuzz}
-cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_CXX_COMPILER=clang++ \
   -DINTERLOCK_FUZZ=ON -DINTERLOCK_BENCHMARKS=OFF > /dev/null || exit 1
 cmake --build "$BUILD" -j "$(nproc)" --target interlock-fuzz || exit 1
 targets=("$@")

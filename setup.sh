@@ -3,13 +3,14 @@
 # (Release) into ./build. Idempotent; run as root on a fresh machine.
 #   INTERLOCK_BUILD_DIR  build folder (default: build)
 #   INTERLOCK_CMAKE_ARGS extra CMake arguments (e.g. -DINTERLOCK_SANITIZE=ON)
+#   INTERLOCK_EXTRA_PKGS more Debian packages to install (the CI tiers add clang for fuzzing)
 set -euo pipefail
 cd "$(dirname "$0")"
 
 PKGS=(build-essential cmake ninja-build pkg-config python3 python3-matplotlib
       libeigen3-dev libccd-dev libfcl-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
       libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-      libopenmpi-dev openmpi-bin)
+      libopenmpi-dev openmpi-bin ${INTERLOCK_EXTRA_PKGS:-})
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

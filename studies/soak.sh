@@ -13,9 +13,13 @@ OUT=${1:-out/soak}
 THREADS=${2:-2}
 CLI=./build/studies/interlock
 mkdir -p "$OUT"
-sed -e 's/drive_time_s: 0.1,/drive_time_s: 1.0,/' -e 's/slips: \[0.1\]/slips: [0.99]/' \
+# The wheel starts mid-bed (x = 0.12 m of 0.24 m, not 0.05 m): at slip 0.99 it barely moves, and
+# from x = 0.05 m its cleats crush thrown grains against the rear wall (t = 0.44 s; the rig now
+# names that wall).
+sed -e 's/drive_time_s: 0.1,/drive_time_s: 1.0,/' -e 's/slips: \[0.1\]/slips: [0.99]/' -e 's/start_x_m: 0.05,/start_x_m: 0.12,/' \
   studies/configs/wheel_tiny.yaml > "$OUT/soak.yaml"
-grep -q "drive_time_s: 1.0," "$OUT/soak.yaml" || { echo "soak: could not set the drive time"; exit 1; }
+grep -q "drive_time_s: 1.0," "$OUT/soak.yaml" && grep -q "start_x_m: 0.12," "$OUT/soak.yaml" ||
+  { echo "soak: could not set the drive time and start position"; exit 1; }
 start=$(date +%s)
 "$CLI" wheel "$OUT/soak.yaml" --out "$OUT" --threads "$THREADS"
 end=$(date +%s)

@@ -74,34 +74,28 @@ same_bed() {  # REF RUN (folders holding bed.ilbed)
   [ ! -e "$2/bed.ilck" ] || fail "$2/bed.ilck left behind"
 }
 
-# Every run is bounded (timeout 300 s): a farm that hangs on a dead worker is a failure, not a
-# stuck CI job. Runs CMD... with the kill hook set to POINT; it must die of SIGKILL (exit 137).
-# The same for a sweep run with --jobs 2: the hook kills the worker process that writes POINT;
-# the farm must report the worker's death and fail (exit non-zero), not hang or claim success.
-killed_worker_at() {  # POINT CMD...
-  local point=$1 rc
-  shift
+# Runs CMD... with the kill hook set to POINT. The process writing POINT must die of SIGKILL:
+# the run itself (exit 137), or, for `sweep --jobs 2` (MODE worker), one worker, which the farm
+# must report and fail on (exit non-zero), not hang or claim success. Every run is bounded
+# (timeout 300 s): a farm that hangs on a dead worker is a failure, not a stuck CI job.
+kill_at() {  # MODE(self|worker) POINT CMD...
+  local mode=$1 point=$2 rc
+  shift 2
   tried=$((tried + 1))
   INTERLOCK_TEST_KILL_WRITE=$point timeout 300 "$@" > /dev/null 2> last.err
   rc=$?
-  if [ "$rc" -eq 0 ] || ! grep -q "ended abnormally (signal 9)" last.err; then
-    fail "expected a worker killed at $point to fail the sweep, got exit $rc: $(tail -3 last.err)"
-    return 1
-  fi
-  log "sweep worker killed in the middle of writing $point; the sweep said so and failed ($rc)"
-}
-killed_at() {  # POINT CMD...
-  local point=$1 rc
-  shift
-  tried=$((tried + 1))
-  INTERLOCK_TEST_KILL_WRITE=$point timeout 300 "$@" > /dev/null 2> last.err
-  rc=$?
-  if [ "$rc" -ne 137 ]; then
+  if [ "$mode" = self ] && [ "$rc" -ne 137 ]; then
     fail "expected a SIGKILL at $point, got exit $rc: $(tail -3 last.err)"
     return 1
   fi
-  log "killed in the middle of writing $point"
+  if [ "$mode" = worker ] && { [ "$rc" -eq 0 ] || ! grep -q "ended abnormally (signal 9)" last.err; }; then
+    fail "expected a worker killed at $point to fail the sweep, got exit $rc: $(tail -3 last.err)"
+    return 1
+  fi
+  log "killed ($mode) in the middle of writing $point; exit $rc"
 }
+killed_at() { kill_at self "$@"; }
+killed_worker_at() { kill_at worker "$@"; }
 resumed() {  # WHAT-TO-EXPECT-ON-STDERR CMD...
   local want=$1 rc
   shift

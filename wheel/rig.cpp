@@ -137,21 +137,42 @@ void Rig::stepOnce() {
   try {
     w_->step(1);
   } catch (const InstabilityError& e) {
-    // A grain crushed between the wheel and the floor looks like a time-step problem to the
-    // world (an overlap beyond the bound), but a smaller step only delays it: the bed is too
-    // shallow for the sinkage. Name that when the wheel's lowest point is near the floor.
-    const double d = p_.grain_size_m, bottom = M.X.position_m.z() - p_.geometry.outerRadius();
-    if (bottom < 3 * d) {
-      const double surface = undisturbedSurface(M.X.position_m.x());
-      const double sink = surface - bottom;
+    // A grain crushed between the wheel and a wall (the floor under a shallow bed, an end wall
+    // the wheel starts or digs next to) looks like a time-step problem to the world (an overlap
+    // beyond the bound), but a smaller step only delays it. Name the wall when the wheel's
+    // surface is within 3 grain sizes of it. Gap: the axis' distance from the plane less the
+    // wheel's extent along the plane's normal (a cylinder of outer radius R, half-width h, axis y).
+    const double d = p_.grain_size_m, R = p_.geometry.outerRadius(), hw = 0.5 * p_.geometry.width_m;
+    const Vec3 c = M.X.position_m, axis = M.X.orientation * Vec3::UnitY();
+    int near = -1;
+    double gap_near = 3 * d;
+    for (int k = 0; k < w_->numPlanes(); ++k) {
+      const PlaneWall& P = w_->plane(k);
+      const Vec3 n = P.X.orientation * Vec3::UnitZ();
+      const double a = std::abs(n.dot(axis));
+      const double gap = n.dot(c - P.X.position_m) - (R * std::sqrt(std::max(0.0, 1 - a * a)) + hw * a);
+      if (gap < gap_near) gap_near = gap, near = k;
+    }
+    if (near >= 0) {
+      const PlaneWall& P = w_->plane(near);
+      const bool floor = (P.X.orientation * Vec3::UnitZ()).z() > 0.9;
       std::ostringstream os;
       os.precision(3);
       os << "unstable at step " << e.step << " (t = " << e.time_s << " s), particle " << e.particle << ": "
-         << e.symptom << ". The wheel has reached the floor: its lowest point is " << 1e3 * bottom
-         << " mm above it, under 3 grain sizes (d = " << 1e3 * d << " mm), after " << 1e3 * sink
-         << " mm of sinkage into a bed " << 1e3 * surface << " mm deep, so grains are crushed between wheel and floor "
-         << "and a smaller time step will not help. Use a bed at least " << 1e3 * (sink + 5 * d)
-         << " mm deep (the sinkage plus 5 grain sizes), a lighter load, or a shorter drive.";
+         << e.symptom << ". ";
+      if (floor) {
+        const double bottom = c.z() - R, surface = undisturbedSurface(c.x()), sink = surface - bottom;
+        os << "The wheel has reached the floor: its lowest point is " << 1e3 * bottom << " mm above it, under 3 grain "
+           << "sizes (d = " << 1e3 * d << " mm), after " << 1e3 * sink << " mm of sinkage into a bed "
+           << 1e3 * surface << " mm deep, so grains are crushed between wheel and floor and a smaller time step will "
+           << "not help. Use a bed at least " << 1e3 * (sink + 5 * d)
+           << " mm deep (the sinkage plus 5 grain sizes), a lighter load, or a shorter drive.";
+      } else {
+        os << "The wheel is " << 1e3 * gap_near << " mm from plane wall " << near << " ('" << P.name
+           << "'), under 3 grain sizes (d = " << 1e3 * d << " mm), so grains are crushed between wheel and wall and "
+           << "a smaller time step will not help. Keep the wheel farther from it: a larger rig.start_x_m or "
+           << "rig.margin_m, or a longer or wider bed.";
+      }
       throw InstabilityError(os.str(), e.step, e.time_s, e.particle, e.symptom);
     }
     throw;

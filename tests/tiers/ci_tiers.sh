@@ -12,20 +12,8 @@
 # usage: tests/tiers/ci_tiers.sh
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-PKGS=(clang libclang-rt-14-dev libomp-14-dev)
-missing=()
-for p in "${PKGS[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if ((${#missing[@]})); then
-  echo "ci_tiers: installing ${missing[*]}"
-  export DEBIAN_FRONTEND=noninteractive
-  SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
-  $SUDO apt-get update -qq
-  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-fi
 t0=$(date +%s)
-INTERLOCK_BUILD_DIR=build-asan \
+INTERLOCK_BUILD_DIR=build-asan INTERLOCK_EXTRA_PKGS="clang libclang-rt-14-dev libomp-14-dev" \
   INTERLOCK_CMAKE_ARGS="-DINTERLOCK_SANITIZE=ON -DINTERLOCK_BENCHMARKS=OFF -DCMAKE_CXX_FLAGS_RELEASE=-O1" bash setup.sh
 t1=$(date +%s)
 export ASAN_OPTIONS=halt_on_error=1:detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1

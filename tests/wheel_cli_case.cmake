@@ -77,7 +77,7 @@ bed:
   bed: {name: shallow, length_m: 0.24, width_m: 0.1, depth_m: 0.02, layers: 1, closed_loop: false, seed: 3}
   grain: {shape: sphere, equivalent_diameter_m: 0.01}
 wheel: {radius_m: 0.05, width_m: 0.06, cleats: 12, cleat_height_m: 0.003, segments: 48}
-rig: {slips: [0.9], load_N: 600, ramp_time_s: 0.02, spinup_time_s: 0.01, drive_time_s: 0.05, margin_m: 0.06, start_x_m: 0.06, output_interval_s: 0.002}
+rig: {slips: [0.9], load_N: 600, ramp_time_s: 0.02, spinup_time_s: 0.01, drive_time_s: 0.05, margin_m: 0.06, start_x_m: 0.09, output_interval_s: 0.002}
 output: {checkpoint_every_s: 0, vtk_snapshots: 0}
 threads: 1
 ")

@@ -144,18 +144,23 @@ void Rig::stepOnce() {
     // wheel's extent along the plane's normal (a cylinder of outer radius R, half-width h, axis y).
     const double d = p_.grain_size_m, R = p_.geometry.outerRadius(), hw = 0.5 * p_.geometry.width_m;
     const Vec3 c = M.X.position_m, axis = M.X.orientation * Vec3::UnitY();
+    // The floor first (a wheel sunk to it is the common case, whatever else is near), else the
+    // nearest other wall.
     int near = -1;
     double gap_near = 3 * d;
+    bool near_is_floor = false;
     for (int k = 0; k < w_->numPlanes(); ++k) {
       const PlaneWall& P = w_->plane(k);
       const Vec3 n = P.X.orientation * Vec3::UnitZ();
       const double a = std::abs(n.dot(axis));
       const double gap = n.dot(c - P.X.position_m) - (R * std::sqrt(std::max(0.0, 1 - a * a)) + hw * a);
-      if (gap < gap_near) gap_near = gap, near = k;
+      const bool is_floor = n.z() > 0.9;
+      if (gap >= 3 * d || near_is_floor) continue;
+      if (is_floor || gap < gap_near) gap_near = gap, near = k, near_is_floor = is_floor;
     }
     if (near >= 0) {
       const PlaneWall& P = w_->plane(near);
-      const bool floor = (P.X.orientation * Vec3::UnitZ()).z() > 0.9;
+      const bool floor = near_is_floor;
       std::ostringstream os;
       os.precision(3);
       os << "unstable at step " << e.step << " (t = " << e.time_s << " s), particle " << e.particle << ": "

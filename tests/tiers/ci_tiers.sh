@@ -19,8 +19,9 @@ t1=$(date +%s)
 export ASAN_OPTIONS=halt_on_error=1:detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 costs=build/Testing/Temporary/CTestCostData.txt
 if [ -f "$costs" ]; then
-  # Lines are "NAME RUNS COST"; a parameterised test's NAME goes on with "# GetParam() = ...".
-  slow=$(awk '/^---/ { exit } NF >= 3 && ($NF > 0.5 || $(NF - 1) == 0) { printf "%s^%s( |$)", sep, $1; sep = "|" }' "$costs")
+  # Lines are "NAME RUNS COST" (a parameterised test's NAME goes on with "# GetParam() = ..."):
+  # prefixes, as ctest's (CMake) regex has no anchors inside a group.
+  slow=$(awk '/^---/ { exit } NF >= 3 && ($NF > 0.5 || $(NF - 1) == 0) { printf "%s^%s", sep, $1; sep = "|" }' "$costs")
   echo "ci_tiers: under ASan+UBSan, all but the $(awk '/^---/ { exit } NF >= 3 && ($NF > 0.5 || $(NF - 1) == 0)' "$costs" | wc -l) tests that took > 0.5 s (or never ran)"
   ctest --test-dir build-asan --output-on-failure -j2 -LE "science|kill" -E "$slow"
 else

@@ -2,11 +2,11 @@
 #include "wheel/rig.hpp"
 
 #include <algorithm>
-#include <sstream>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
 #include "bed/bedfile.hpp"

@@ -124,21 +124,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   }
   static const bool verbose = std::getenv("INTERLOCK_FUZZ_VERBOSE") != nullptr;
+  // A clean refusal: the documented error types, naming the file.
+  auto refused = [&](const std::exception& e) {
+    if (verbose) std::fprintf(stderr, "  refused: %s\n", e.what());
+    if (!std::strstr(e.what(), t.file_name)) {
+      std::fprintf(stderr, "finding: error does not name the file '%s': %s\n", t.file_name, e.what());
+      std::abort();
+    }
+  };
   try {
     t.parse(path, bytes);
     if (verbose) std::fprintf(stderr, "  accepted\n");
   } catch (const std::invalid_argument& e) {
-    if (verbose) std::fprintf(stderr, "  refused: %s\n", e.what());
-    if (!std::strstr(e.what(), t.file_name)) {
-      std::fprintf(stderr, "finding: error does not name the file '%s': %s\n", t.file_name, e.what());
-      std::abort();
-    }
+    refused(e);
   } catch (const std::runtime_error& e) {
-    if (verbose) std::fprintf(stderr, "  refused: %s\n", e.what());
-    if (!std::strstr(e.what(), t.file_name)) {
-      std::fprintf(stderr, "finding: error does not name the file '%s': %s\n", t.file_name, e.what());
-      std::abort();
-    }
+    refused(e);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "finding: unexpected exception type (%s): %s\n", typeid(e).name(), e.what());
     std::abort();

@@ -13,7 +13,7 @@ MODE=${1:?asan or tsan}
 shift
 case "$MODE" in
   asan)
-    INTERLOCK_BUILD_DIR=build-asan INTERLOCK_CMAKE_ARGS="-DINTERLOCK_SANITIZE=ON -DINTERLOCK_BENCHMARKS=OFF" \
+    INTERLOCK_BUILD_DIR=build-asan INTERLOCK_CMAKE_ARGS="-DINTERLOCK_SANITIZE=ON -DINTERLOCK_BENCHMARKS=OFF -DCMAKE_CXX_FLAGS_RELEASE=-O1" \
       bash setup.sh || exit 1
     # halt_on_error: the first report ends the test with a non-zero exit; leaks are reported too.
     export ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=0

@@ -23,8 +23,7 @@ int maxSub(ShapeKind k) { return k == ShapeKind::TriSphere ? 3 : 1; }
 struct HistSlot {
   int key = -1;  // sub_a * 3 + sub_b; -1 empty
   bool touched = false;
-  laws::TangentialMindlin::History ht;
-  laws::RollingEPSD::History hr;
+  interaction::History hist;  // the composed interaction's, opaque here
 };
 
 struct WallSlot {
@@ -34,24 +33,13 @@ struct WallSlot {
   Vec3 normal = Vec3::Zero();
   Vec3 F = Vec3::Zero();      // force on the particle this step
   Vec3 point = Vec3::Zero();
-  laws::TangentialMindlin::History ht;
-  laws::RollingEPSD::History hr;
+  interaction::History hist;  // the composed interaction's, opaque here
 };
 constexpr int kMeshBase = 1 << 20;
 
 struct Pair {
   int i, j;
   int hist_off, cap;
-};
-
-// Kinematics of one side of a contact; mass and inertia are infinite for walls.
-struct Kin {
-  Vec3 x, v, w;
-  double m, I;
-};
-
-struct ForceOut {
-  Vec3 F_B, tau_A, tau_B;
 };
 
 // What the pair loop reads of a particle, packed into one record (two cache lines) and rebuilt
@@ -65,47 +53,6 @@ struct alignas(64) Hot {
   double sphere_r;  // radius when kind == Sphere
 };
 
-ForceOut contactForce(const Contact& c, const Kin& A, const Kin& B, double R,
-                      const laws::PairParams& pp, const ContactModel& model, double dt,
-                      laws::TangentialMindlin::History& ht, laws::RollingEPSD::History& hr) {
-  const Vec3& n = c.normal;
-  const double delta = c.depth_m;
-  const Vec3 rA = c.point_m - A.x, rB = c.point_m - B.x;
-  const Vec3 vrel = (B.v + B.w.cross(rB)) - (A.v + A.w.cross(rA));
-  const double vn = vrel.dot(n);
-  const Vec3 vt = vrel - vn * n;
-  const double m = 1.0 / (1.0 / A.m + 1.0 / B.m);
-  double Fn, S_n, S_t, c_t;
-  if (model.normal == NormalModel::Hertz) {
-    const double Fel = laws::NormalHertz::force(pp.E_star, R, delta, S_n);
-    Fn = Fel - laws::DampingRestitution::coefficient(pp.beta, S_n, m) * vn;
-    S_t = 8.0 * pp.G_star * std::sqrt(R * delta);
-    c_t = laws::DampingRestitution::coefficient(pp.beta, S_t, m);
-  } else {
-    const auto p = laws::NormalLinear::Params::fromCollisionTime(model.linear_collision_time_s,
-                                                                 pp.restitution, m);
-    Fn = laws::NormalLinear::force(p, delta, vn);
-    S_n = p.k;
-    S_t = model.kt_over_kn * p.k;
-    c_t = model.kt_over_kn * p.c;
-  }
-  // Damping may not pull the grains together: the dashpot only ever pushes apart.
-  const double Fn_rep = std::max(Fn, 0.0);
-  const double Fcoh = pp.k_coh > 0 ? laws::CohesionSJKR::force(pp.k_coh, R, delta) : 0.0;
-  const Vec3 Ft = laws::TangentialMindlin::force(ht, n, vt, dt, S_t, c_t, pp.mu, Fn_rep);
-  Vec3 Mr = Vec3::Zero();
-  if (pp.mu_r > 0) {
-    const double IA = A.I + A.m * rA.squaredNorm(), IB = B.I + B.m * rB.squaredNorm();
-    const double Ir = 1.0 / (1.0 / IA + 1.0 / IB);
-    Mr = laws::RollingEPSD::torque(hr, n, B.w - A.w, dt, S_n, R, pp.mu_r, pp.eta_r, Ir, Fn_rep);
-  }
-  ForceOut o;
-  o.F_B = (Fn_rep - Fcoh) * n + Ft;
-  o.tau_B = rB.cross(o.F_B) + Mr;
-  o.tau_A = -rA.cross(o.F_B) - Mr;
-  return o;
-}
-
 Pose poseOf(const ParticleState& s, int i) {
   Pose X;
   X.position_m = s.x[i];
@@ -118,7 +65,7 @@ struct World::Impl {
   std::vector<Pair> pairs;
   std::vector<HistSlot> hist;
   std::vector<Vec3> warm;
-  std::vector<ForceOut> pair_out;
+  std::vector<interaction::Wrench> pair_out;
   std::vector<int> pair_contacts;
   std::vector<double> pair_overlap;
   std::vector<Vec3> x_at_build;
@@ -448,7 +395,7 @@ void World::computeForces() {
   for (int i = 0; i < n; ++i) fillHot(i);
   auto kin = [&](int i) {
     const Hot& h = I.hot[i];
-    return Kin{h.x, h.v, h.w, h.m, h.I};
+    return interaction::Body{h.x, h.v, h.w, h.m, h.I};
   };
   const int np = static_cast<int>(I.pairs.size());
   const double tp0 = omp_get_wtime();
@@ -483,8 +430,8 @@ void World::computeForces() {
     }
     double worst = st == Status::Ok ? 0.0 : kInf;  // a failed query stops the run (guard)
     if (m.n > 0) {
-      ForceOut sum{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
-      const Kin A = kin(p.i), B = kin(p.j);
+      interaction::Wrench sum{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+      const interaction::Body A = kin(p.i), B = kin(p.j);
       const auto& pp = I.params(hi.material, hj.material);
       const double Ri = hi.hertz_r, Rj = hj.hertz_r;
       const double R = Ri * Rj / (Ri + Rj);
@@ -496,7 +443,7 @@ void World::computeForces() {
         for (int e = 0; e < p.cap && !h; ++e)
           if (hs[e].key < 0) h = &hs[e], *h = HistSlot{}, h->key = key;
         h->touched = true;
-        const ForceOut f = contactForce(m.c[c], A, B, R, pp, cfg_.model, dt, h->ht, h->hr);
+        const interaction::Wrench f = interaction::interact(m.c[c], A, B, R, pp, cfg_.model, dt, h->hist);
         sum.F_B += f.F_B;
         sum.tau_A += f.tau_A;
         sum.tau_B += f.tau_B;
@@ -531,7 +478,7 @@ void World::computeForces() {
     for (int a = I.adj_off[i]; a < I.adj_off[i + 1]; ++a) {
       const int k = I.adj[a] >> 1;
       if (I.pair_contacts[k] == 0) continue;  // pair_out holds stale values for such pairs
-      const ForceOut& o = I.pair_out[k];
+      const interaction::Wrench& o = I.pair_out[k];
       if (I.adj[a] & 1) {
         fi += o.F_B;
         ti += o.tau_B;
@@ -553,13 +500,13 @@ void World::computeForces() {
       if (had)
         for (int e = 0; e < cap; ++e)
           if (ws[e].wall >= 0) ws[e].touched = false;
-      const Kin A = kin(i);
+      const interaction::Body A = kin(i);
       const ShapeRef& ref = refs_[s_.shape[i]];
       const Pose Xi = poseOf(s_, i);
       Vec3 F = Vec3::Zero(), T = Vec3::Zero();
       double worst = 0;
       int worst_id = -1;
-      auto apply = [&](int wall, const Contact& c, const Kin& W, int mat) {
+      auto apply = [&](int wall, const Contact& c, const interaction::Body& W, int mat) {
         // Match the surface contact of the previous step: same wall and sub-body, normal within
         // 30 degrees (a grain sliding across mesh triangles keeps its tangential history).
         found = true;
@@ -577,7 +524,7 @@ void World::computeForces() {
         s->touched = true;
         s->normal = c.normal;
         const auto& pp = I.params(s_.material[i], mat);
-        const ForceOut f = contactForce(c, A, W, s_.hertz_r[i], pp, cfg_.model, dt, s->ht, s->hr);
+        const interaction::Wrench f = interaction::interact(c, A, W, s_.hertz_r[i], pp, cfg_.model, dt, s->hist);
         s->F = -f.F_B;
         s->point = c.point_m;
         F -= f.F_B;
@@ -595,9 +542,9 @@ void World::computeForces() {
         } else {
           collide(ref, Xi, ShapeRef(Plane{}), P.X, cfg_.narrowphase, m);
         }
-        const Kin W{Vec3::Zero(), P.velocity, Vec3::Zero(), kInf, kInf};
+        const interaction::Body W{Vec3::Zero(), P.velocity, Vec3::Zero(), kInf, kInf};
         for (int c = 0; c < m.n; ++c) {
-          Kin Wc = W;
+          interaction::Body Wc = W;
           Wc.x = m.c[c].point_m;
           apply(w, m.c[c], Wc, P.material);
         }
@@ -616,7 +563,7 @@ void World::computeForces() {
           // point, a half depth from the mid-depth point towards the grain (n points grain ->
           // wall). Shifting the reference by +n delta/2 makes r_B end there. Without it a turning
           // wheel would creep against the ground at omega delta / 2 while rolling freely.
-          const Kin W{M.X.position_m + 0.5 * c.depth_m * c.normal, M.velocity, M.omega, kInf, kInf};
+          const interaction::Body W{M.X.position_m + 0.5 * c.depth_m * c.normal, M.velocity, M.omega, kInf, kInf};
           apply(kMeshBase + w, c, W, M.material);
         }
       }
@@ -903,12 +850,12 @@ void World::save(binio::Writer& w) const {
   w.pod(dt_), w.pod(t_), w.pod(steps_), w.pod(rebuilds_);
   w.podVec(I.pairs);
   w.pod<std::uint64_t>(I.hist.size());
-  for (const auto& h : I.hist) w.pod(h.key), w.pod(h.touched), w.vec3(h.ht.xi), w.vec3(h.hr.M_spring);
+  for (const auto& h : I.hist) w.pod(h.key), w.pod(h.touched), h.hist.save(w);
   w.vec3s(I.warm), w.vec3s(I.x_at_build);
   w.pod<std::uint64_t>(I.wall.size());
   for (const auto& e : I.wall) {
     w.pod(e.wall), w.pod(e.sub_a), w.pod(e.touched), w.vec3(e.normal), w.vec3(e.F), w.vec3(e.point);
-    w.vec3(e.ht.xi), w.vec3(e.hr.M_spring);
+    e.hist.save(w);
   }
   // last step's pair forces (diagnostics after a reload: coordination, force pictures)
   w.podVec(I.pair_contacts);
@@ -929,7 +876,7 @@ std::unique_ptr<World> World::load(binio::Reader& r, int threads) {
   cfg.gravity = r.vec3();
   cfg.dt = r.pod<double>(), cfg.dt_safety = r.pod<double>(), cfg.skin_fraction = r.pod<double>();
   const int nm = r.pod<int>();
-  if (nm < 0 || nm > 1) r.fail("unknown normal model");
+  if (nm < 0 || nm >= static_cast<int>(kNormalModelNames.size())) r.fail("unknown normal model");
   cfg.model.normal = static_cast<NormalModel>(nm);
   cfg.model.linear_collision_time_s = r.pod<double>(), cfg.model.kt_over_kn = r.pod<double>();
   const int be = r.pod<int>();
@@ -1017,13 +964,13 @@ std::unique_ptr<World> World::load(binio::Reader& r, int threads) {
   Impl& I = *W->impl_;
   I.pairs = r.podVec<Pair>();
   I.hist.resize(r.count(32));
-  for (auto& h : I.hist) h.key = r.pod<int>(), h.touched = r.pod<bool>(), h.ht.xi = r.vec3(), h.hr.M_spring = r.vec3();
+  for (auto& h : I.hist) h.key = r.pod<int>(), h.touched = r.pod<bool>(), h.hist.load(r);
   I.warm = r.vec3s();
   I.x_at_build = r.vec3s();
   I.wall.resize(r.count(64));
   for (auto& e : I.wall) {
     e.wall = r.pod<int>(), e.sub_a = r.pod<int>(), e.touched = r.pod<bool>();
-    e.normal = r.vec3(), e.F = r.vec3(), e.point = r.vec3(), e.ht.xi = r.vec3(), e.hr.M_spring = r.vec3();
+    e.normal = r.vec3(), e.F = r.vec3(), e.point = r.vec3(), e.hist.load(r);
   }
   I.pair_contacts = r.podVec<int>();
   I.pair_out.resize(r.count(72));

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "contact/interaction.hpp"
 #include "contact/laws.hpp"
 #include "contact/mesh.hpp"
 #include "integrate/state.hpp"
@@ -18,7 +19,6 @@
 
 namespace interlock {
 
-/// Raised when a run goes unstable; the message names the step, the particle and a time step.
 /// A run gone unstable. what() is the whole message (step, time, particle, cause, the likely
 /// fix); the parts are kept so that a caller who knows more (the wheel rig: where the wheel is)
 /// can name a better cause.
@@ -29,16 +29,6 @@ struct InstabilityError : std::runtime_error {
   double time_s;
   int particle;
   std::string symptom;  ///< e.g. "overlap 0.25 of the grain size (with plane wall 0) exceeds ..."
-};
-
-enum class NormalModel { Hertz, Linear };
-
-struct ContactModel {
-  NormalModel normal = NormalModel::Hertz;
-  /// Linear model only: collision time [s] from which k and c follow per pair (with the pair's
-  /// restitution and effective mass); tangential stiffness = kt_over_kn * k_n.
-  double linear_collision_time_s = 1e-4;
-  double kt_over_kn = 2.0 / 7.0;
 };
 
 struct WorldConfig {

@@ -1,28 +1,33 @@
 include(GoogleTest)
 
-function(interlock_test name label)
+# interlock_test(NAME LABEL LAYER SOURCES...): a test program linked to the one layer it tests
+# (interlock_shapes, _contact, _integrate, _bed, _wheel or _studies) and what that layer needs.
+function(interlock_test name label layer)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE interlock_studies GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${layer} GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   # ctest -j2 runs two test programs at once on 2 cores: OpenMP threads that spin while waiting
   # would then fight each other (measured: a 2-thread bed test 5x slower), so they sleep.
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} ENVIRONMENT OMP_WAIT_POLICY=PASSIVE DISCOVERY_TIMEOUT 60)
 endfunction()
 
-interlock_test(test_shapes unit unit/shapes/test_sphere_trisphere.cpp unit/shapes/test_polyhedron.cpp)
-interlock_test(test_contact unit unit/contact/test_pair_table.cpp unit/contact/test_analytic.cpp
-               unit/contact/test_mesh.cpp unit/contact/test_laws.cpp)
-interlock_test(test_bed unit unit/bed/test_bed.cpp)
-interlock_test(test_triaxial unit unit/bed/test_triaxial.cpp)
-interlock_test(test_wheel unit unit/wheel/test_wong_reece.cpp unit/wheel/test_rig.cpp unit/wheel/test_series_stats.cpp)
+interlock_test(test_shapes unit interlock_shapes unit/shapes/test_sphere_trisphere.cpp unit/shapes/test_polyhedron.cpp)
+interlock_test(test_contact unit interlock_contact unit/contact/test_pair_table.cpp unit/contact/test_analytic.cpp
+               unit/contact/test_mesh.cpp unit/contact/test_laws.cpp unit/contact/test_interaction.cpp)
+target_compile_definitions(test_contact PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+interlock_test(test_integrate unit interlock_integrate unit/integrate/test_world.cpp)
+interlock_test(test_bed unit interlock_bed unit/bed/test_bed.cpp)
+interlock_test(test_triaxial unit interlock_bed unit/bed/test_triaxial.cpp)
+# The shipped soil files are read through studies/config/soil_file (yaml-cpp lives in studies/).
+interlock_test(test_wheel unit interlock_studies unit/wheel/test_wong_reece.cpp unit/wheel/test_rig.cpp unit/wheel/test_series_stats.cpp)
 target_compile_definitions(test_wheel PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-interlock_test(test_studies unit unit/studies/test_measured.cpp unit/studies/test_diagnose.cpp)
-interlock_test(test_narrowphase_validation validation validation/test_narrowphase_scorecard.cpp)
-interlock_test(test_chung_ooi validation validation/test_chung_ooi.cpp)
-interlock_test(test_dynamics validation validation/test_dynamics.cpp)
-interlock_test(test_triaxial_hertz validation validation/test_triaxial_hertz.cpp)
-interlock_test(test_wheel_bed validation validation/test_wheel_bed.cpp)
-interlock_test(test_regression regression regression/test_contact_golden.cpp)
+interlock_test(test_studies unit interlock_studies unit/studies/test_measured.cpp unit/studies/test_diagnose.cpp)
+interlock_test(test_narrowphase_validation validation interlock_studies validation/test_narrowphase_scorecard.cpp)
+interlock_test(test_chung_ooi validation interlock_integrate validation/test_chung_ooi.cpp)
+interlock_test(test_dynamics validation interlock_bed validation/test_dynamics.cpp)
+interlock_test(test_triaxial_hertz validation interlock_bed validation/test_triaxial_hertz.cpp)
+interlock_test(test_wheel_bed validation interlock_wheel validation/test_wheel_bed.cpp)
+interlock_test(test_regression regression interlock_contact regression/test_contact_golden.cpp)
 target_compile_definitions(test_regression PRIVATE
   INTERLOCK_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/regression/golden")
 

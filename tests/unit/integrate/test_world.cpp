@@ -1,0 +1,224 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The integrator and the world's bookkeeping (integrate/world.hpp), each against a closed form or
+// a brute-force count computed here.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "integrate/world.hpp"
+#include "shapes/polyhedron.hpp"
+
+using namespace interlock;
+
+namespace {
+
+laws::Material elastic(double E_Pa) {
+  laws::Material m;
+  m.E_Pa = E_Pa, m.nu = 0.3, m.density_kgm3 = 1000, m.restitution = 1.0, m.friction = 0.3;
+  return m;
+}
+
+// Relative energy error after each of `bounces` elastic bounces of a sphere (radius 10 mm) dropped
+// from 2 mm onto a plane, stepping at dt = contact time / steps_per_contact. Between contacts the
+// force is constant, which velocity Verlet integrates exactly: the error comes from the contacts.
+std::vector<double> bounceEnergyErrors(int bounces, double steps_per_contact) {
+  WorldConfig cfg;
+  World w(cfg);
+  const auto mat = elastic(1e7);
+  const int m = w.addMaterial(mat);
+  const double r = 0.01;
+  const int s = w.addShape(Sphere(r));
+  Pose X;
+  X.position_m = Vec3(0, 0, r + 0.002);
+  w.addParticle(s, m, X);
+  PlaneWall floor;
+  floor.name = "floor";
+  floor.material = m;
+  w.addPlane(floor);
+  const double mass = mat.density_kgm3 * 4.0 / 3.0 * M_PI * r * r * r;
+  const double E_star = mat.E_Pa / (2 * (1 - mat.nu * mat.nu));  // grain on a wall of its own material
+  const double v_impact = std::sqrt(2 * 9.81 * 0.002);
+  const double tc = laws::hertzCollisionTime(mass, r, E_star, v_impact);
+  w.setTimeStep(tc / steps_per_contact);
+  auto energy = [&] { return w.kineticEnergy() + w.potentialEnergy(); };
+  const double E0 = energy();
+  std::vector<double> err;
+  bool in_contact = false;
+  while (static_cast<int>(err.size()) < bounces) {
+    w.step();
+    const bool touching = w.state().x[0].z() < r;
+    if (in_contact && !touching) err.push_back((energy() - E0) / E0);  // just left the floor
+    in_contact = touching;
+    if (w.stepCount() > 100000000) break;
+  }
+  return err;
+}
+
+}  // namespace
+
+TEST(Integrator, EnergyErrorOfElasticBouncesStaysBoundedWithoutDrift) {
+  // A symplectic integrator's energy error oscillates instead of accumulating: after 200 bounces
+  // it is no larger than the largest error seen in the first 20.
+  const auto err = bounceEnergyErrors(200, 40);
+  double early = 0, late = 0;
+  for (int k = 0; k < 20; ++k) early = std::max(early, std::abs(err[k]));
+  for (int k = 180; k < 200; ++k) late = std::max(late, std::abs(err[k]));
+  EXPECT_LT(early, 1e-2) << "the contact is resolved by 40 steps";
+  EXPECT_LE(late, 1.5 * early) << "energy drifts: early " << early << ", late " << late;
+}
+
+TEST(Integrator, ContactEnergyErrorConvergesAtLeastAtSecondOrder) {
+  // Velocity Verlet is second order, so halving dt must cut the energy error a contact leaves
+  // behind at least about fourfold (measured here: ~7.7x from 80 to 160 steps per contact, as the
+  // error out of contact comes only from the contact's onset and end). Coarser steps resolve the
+  // contact too poorly for a clean ratio (20 -> 40 steps: 1.6x), so the test uses fine ones.
+  auto rms = [](const std::vector<double>& e) {
+    double s = 0;
+    for (double x : e) s += x * x;
+    return std::sqrt(s / e.size());
+  };
+  const double coarse = rms(bounceEnergyErrors(40, 80)), fine = rms(bounceEnergyErrors(40, 160));
+  ASSERT_GT(fine, 0.0);
+  EXPECT_GT(coarse / fine, 3.5) << coarse << " vs " << fine;
+}
+
+TEST(Integrator, TorqueFreeSymmetricTopPrecessesAtTheEulerRate) {
+  // A square prism (I1 = I2 != I3) spinning off its symmetry axis: the symmetry axis sweeps a
+  // cone about the fixed angular momentum L at Omega_p = |L| / I1 (world frame), and omega turns
+  // about the symmetry axis at Omega_b = (I3 - I1) / I1 * omega_3 in the body frame (Euler).
+  WorldConfig cfg;
+  cfg.gravity = Vec3::Zero();
+  World w(cfg);
+  const int m = w.addMaterial(elastic(1e8));
+  const int s = w.addShape(ConvexPolyhedron::box(Vec3(0.02, 0.02, 0.05)));
+  Pose X;
+  X.orientation = Quat(Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()));  // a full world inertia tensor
+  w.addParticle(s, m, X, Vec3::Zero(), Vec3(4.0, -3.0, 12.0));
+  const Vec3 I = w.state().inertia[0];
+  // The axis whose moment differs from the other two is the symmetry axis.
+  int k3 = 0;
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(I[k] - I[(k + 1) % 3]) > 1e-6 * I[k] && std::abs(I[k] - I[(k + 2) % 3]) > 1e-6 * I[k]) k3 = k;
+  const double I1 = I[(k3 + 1) % 3], I3 = I[k3];
+  ASSERT_NEAR(I[(k3 + 1) % 3], I[(k3 + 2) % 3], 1e-12 * I1);
+  const Vec3 L = w.state().L[0], Lhat = L.normalized();
+  auto axis = [&] { return Vec3(w.state().q[0] * Vec3::Unit(k3)); };
+  const double cone0 = axis().dot(Lhat);
+  const Vec3 omega_b0 = w.state().q[0].conjugate() * w.state().omega(0);
+  const double omega3 = omega_b0[k3];
+  // Angles swept, unwrapped step by step.
+  const Vec3 u = (axis() - cone0 * Lhat).normalized(), v = Lhat.cross(u);
+  auto bodyPerp = [&](const Vec3& ob) {
+    return std::atan2(ob[(k3 + 2) % 3], ob[(k3 + 1) % 3]);
+  };
+  double phi = 0, prev = 0, psi = 0, prev_b = bodyPerp(omega_b0), cone_err = 0;
+  const double dt = 1e-4;
+  w.setTimeStep(dt);
+  const int n = 20000;
+  for (int k = 0; k < n; ++k) {
+    w.step();
+    const Vec3 a = axis();
+    cone_err = std::max(cone_err, std::abs(a.dot(Lhat) - cone0));
+    const double ang = std::atan2(a.dot(v), a.dot(u));
+    phi += std::remainder(ang - prev, 2 * M_PI), prev = ang;
+    const double b = bodyPerp(w.state().q[0].conjugate() * w.state().omega(0));
+    psi += std::remainder(b - prev_b, 2 * M_PI), prev_b = b;
+  }
+  const double T = n * dt;
+  EXPECT_LT((w.state().L[0] - L).norm(), 1e-14 * L.norm());
+  // The splitting's O((omega dt)^2) error (omega dt ~ 1.3e-3 here) bounds the wobble of the cone.
+  EXPECT_LT(cone_err, 1e-6) << "the symmetry axis leaves its cone about L";
+  EXPECT_NEAR(phi / T, L.norm() / I1, 1e-4 * L.norm() / I1);
+  // Euler's equations with I1 = I2: d(omega_1, omega_2)/dt = Omega_b (-omega_2, omega_1), so the
+  // body-frame omega_perp turns right-handed about the symmetry axis at Omega_b.
+  const double Omega_b = (I3 - I1) / I1 * omega3;
+  EXPECT_NEAR(psi / T, Omega_b, 1e-4 * std::abs(Omega_b));
+}
+
+TEST(WorldBookkeeping, VerletListFindsEveryContactABruteForceSearchFinds) {
+  // 160 spheres of two sizes raining into a box: at every step the contacts the world counts (from its
+  // neighbour list, rebuilt only when a grain has moved half the skin) equal the overlapping pairs
+  // of an all-pairs search.
+  WorldConfig cfg;
+  cfg.skin_fraction = 0.1;
+  World w(cfg);
+  const int m = w.addMaterial(elastic(1e7));
+  const int small = w.addShape(Sphere(0.004)), large = w.addShape(Sphere(0.007));
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  const double side = 0.06;
+  // A jittered 4 x 4 lattice, 10 layers high, 15 mm apart: no two grains overlap at the start.
+  for (int k = 0; k < 160; ++k) {
+    Pose X;
+    X.position_m = Vec3(0.0075 + 0.015 * (k % 4), 0.0075 + 0.015 * (k / 4 % 4), 0.01 + 0.015 * (k / 16)) +
+                   Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5) * 5e-4;
+    w.addParticle(u(rng) < 0.5 ? small : large, m, X, Vec3(0.3 * (u(rng) - 0.5), 0.3 * (u(rng) - 0.5), -0.5));
+  }
+  auto plane = [&](const char* name, const Vec3& p, const Vec3& up) {
+    PlaneWall pw;
+    pw.name = name, pw.material = m;
+    pw.X.position_m = p;
+    pw.X.orientation = Quat::FromTwoVectors(Vec3::UnitZ(), up);  // solid is z <= 0 in the wall frame: up points into the box
+    w.addPlane(pw);
+  };
+  plane("floor", Vec3::Zero(), Vec3::UnitZ());
+  plane("x0", Vec3::Zero(), Vec3::UnitX());
+  plane("x1", Vec3(side, 0, 0), -Vec3::UnitX());
+  plane("y0", Vec3::Zero(), Vec3::UnitY());
+  plane("y1", Vec3(0, side, 0), -Vec3::UnitY());
+  const int n = static_cast<int>(w.state().size());
+  long checked = 0;
+  for (int step = 0; step < 20000; ++step) {
+    w.step();
+    if (step % 50) continue;
+    const auto counts = w.contactCounts();
+    std::vector<int> brute(n, 0);
+    const auto& s = w.state();
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) {
+        const double ri = std::get<Sphere>(w.shape(s.shape[i]).v).radius_m;
+        const double rj = std::get<Sphere>(w.shape(s.shape[j]).v).radius_m;
+        if ((s.x[i] - s.x[j]).norm() < ri + rj) ++brute[i], ++brute[j];
+      }
+    for (int i = 0; i < n; ++i) ASSERT_EQ(counts[i], brute[i]) << "step " << step << " particle " << i;
+    for (int c : brute) checked += c;
+  }
+  EXPECT_GT(checked, 1000) << "the grains must actually pile up for this to test anything";
+  EXPECT_GT(w.neighbourRebuilds(), 5) << "the list must be rebuilt during the run";
+}
+
+TEST(WorldBookkeeping, EndedContactLeavesNoTangentialHistory) {
+  // A sphere slid along a plane then lifted off and set down again: the tangential spring must
+  // start from zero at the new contact (the old contact's history is dropped when it ends). On
+  // touchdown with no sliding velocity the friction force is then exactly zero.
+  WorldConfig cfg;
+  cfg.gravity = Vec3::Zero();
+  World w(cfg);
+  const int m = w.addMaterial(elastic(1e7));
+  const double r = 0.01;
+  const int s = w.addShape(Sphere(r));
+  Pose X;
+  X.position_m = Vec3(0, 0, r - 1e-5);  // pressed 10 um into the floor
+  w.addParticle(s, m, X, Vec3(0.01, 0, 0));
+  PlaneWall floor;
+  floor.name = "floor", floor.material = m;
+  w.addPlane(floor);
+  w.setTimeStep(1e-6);
+  w.state().L[0].setZero();
+  for (int k = 0; k < 20; ++k) {  // stick: the spring stretches along x
+    w.state().x[0].z() = r - 1e-5, w.state().v[0] = Vec3(0.01, 0, 0);
+    w.step();
+  }
+  ASSERT_GT(std::abs(w.planeLoad(0).force.x()), 0.0) << "the spring must be stretched";
+  w.state().x[0].z() = r + 1e-3, w.state().v[0].setZero(), w.state().L[0].setZero();
+  w.step();  // off the floor: the contact ends
+  EXPECT_EQ(w.planeLoad(0).contacts, 0);
+  w.state().x[0].z() = r - 1e-5, w.state().v[0].setZero(), w.state().L[0].setZero();
+  w.step();  // back on, at rest
+  EXPECT_EQ(w.planeLoad(0).contacts, 1);
+  const double Fz = std::abs(w.planeLoad(0).force.z());
+  EXPECT_GT(Fz, 0.0);
+  EXPECT_LT(std::abs(w.planeLoad(0).force.x()), 1e-12 * Fz);
+}

@@ -24,12 +24,21 @@ case "$MODE" in
     cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
       -DINTERLOCK_TSAN=ON -DINTERLOCK_BENCHMARKS=OFF > /dev/null || exit 1
     cmake --build build-tsan -j "$(nproc)" || exit 1
-    export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1"
+    # ignore_noninstrumented_modules: libomp itself is not built with TSan; its own mutexes
+    # (initialised by one thread, locked by another) are otherwise reported as races in libomp.
+    export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 ignore_noninstrumented_modules=1"
     # libarcher tells TSan about OpenMP's barriers and tasks (without it, every parallel loop
     # is a false report).
     archer=$(find /usr/lib/llvm-14 -name 'libarcher.so' | head -1)
     [ -n "$archer" ] || { echo "tsan: libarcher.so not found (Debian package libomp-14-dev)"; exit 1; }
     export OMP_TOOL_LIBRARIES=$archer
+    # The canary: a planted race must be reported under these options, or the tier sees nothing.
+    clang++ -fsanitize=thread -fopenmp -g -O1 tests/tiers/tsan_canary.cpp -o build-tsan/tsan_canary || exit 1
+    if build-tsan/tsan_canary > build-tsan/tsan_canary.log 2>&1 || ! grep -q "ThreadSanitizer: data race" build-tsan/tsan_canary.log; then
+      echo "tsan: the planted race in tests/tiers/tsan_canary.cpp was not reported; the tier cannot see races"
+      exit 1
+    fi
+    echo "tsan: canary race reported, as it must be"
     # The tests that run the same work at 1 and 2 threads, and the bit-for-bit resumes.
     ctest --test-dir build-tsan --output-on-failure -j2 -R "AtOneAndTwoThreads|BitForBit|AnyThreadCount" "$@"
     ;;

@@ -31,7 +31,9 @@ if(INTERLOCK_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
-add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# -Werror=switch: a switch over an enum that misses one of its values (a new shape kind, a new
+# normal model) is a compile error, not a silent miscast; none of them has a default: branch.
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -Werror=switch)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)

@@ -20,8 +20,12 @@ double grainVolume(const World& w, int i) {
     }
     case ShapeKind::TriSphere: return std::get<TriSphere>(sh.v).volume();
     case ShapeKind::Polyhedron: return std::get<ConvexPolyhedron>(sh.v).volume();
-    default: return 0;
+    case ShapeKind::Ellipsoid: return std::get<Ellipsoid>(sh.v).volume();
+    case ShapeKind::Plane:
+    case ShapeKind::Triangle:
+    case ShapeKind::Count: break;
   }
+  return 0;  // walls hold no grain volume
 }
 
 double grainEquivalentDiameter(const World& w, int i) {
@@ -47,8 +51,12 @@ bool grainContains(const World& w, int i, const Vec3& p_W) {
     }
     case ShapeKind::Polyhedron:
       return std::get<ConvexPolyhedron>(sh.v).contains(s.q[i].conjugate() * d);
-    default: return false;
+    case ShapeKind::Ellipsoid: return std::get<Ellipsoid>(sh.v).contains(s.q[i].conjugate() * d);
+    case ShapeKind::Plane:
+    case ShapeKind::Triangle:
+    case ShapeKind::Count: break;
   }
+  return false;
 }
 
 double grainTop(const World& w, int i) {
@@ -67,8 +75,16 @@ double grainTop(const World& w, int i) {
       const Vec3 up_B = s.q[i].conjugate() * Vec3::UnitZ();
       return s.x[i].z() + up_B.dot(P.support(up_B));
     }
-    default: return s.x[i].z();
+    case ShapeKind::Ellipsoid: {
+      const auto& E = std::get<Ellipsoid>(sh.v);
+      const Vec3 up_B = s.q[i].conjugate() * Vec3::UnitZ();
+      return s.x[i].z() + up_B.dot(E.support(up_B));
+    }
+    case ShapeKind::Plane:
+    case ShapeKind::Triangle:
+    case ShapeKind::Count: break;
   }
+  return s.x[i].z();
 }
 
 double grainTopAt(const World& w, int i, double x, double y) {
@@ -105,8 +121,17 @@ double grainTopAt(const World& w, int i, double x, double y) {
       }
       return tlo <= thi ? thi : kMiss;
     }
-    default: return kMiss;
+    case ShapeKind::Ellipsoid: {
+      // The same vertical line in the body frame; its exit parameter is the world height.
+      const Quat qi = s.q[i].conjugate();
+      double t = 0;
+      return std::get<Ellipsoid>(sh.v).lineExit(qi * (Vec3(x, y, 0) - s.x[i]), qi * Vec3::UnitZ(), t) ? t : kMiss;
+    }
+    case ShapeKind::Plane:
+    case ShapeKind::Triangle:
+    case ShapeKind::Count: break;
   }
+  return kMiss;
 }
 
 double packingByCentres(const World& w, const Box3& win) {

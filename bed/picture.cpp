@@ -182,20 +182,48 @@ std::vector<std::string> writeVtk(const std::string& prefix, const World& w) {
   std::vector<int> poly_id;
   for (int i = 0; i < static_cast<int>(s.size()); ++i) {
     const AnyShape& sh = w.shape(s.shape[i]);
-    if (sh.kind() == ShapeKind::Sphere) pts.push_back({s.x[i], std::get<Sphere>(sh.v).radius_m, i});
-    else if (sh.kind() == ShapeKind::TriSphere) {
-      const auto& t = std::get<TriSphere>(sh.v);
-      for (int k = 0; k < 3; ++k) pts.push_back({s.x[i] + s.q[i] * t.subCentre(k), t.subRadius(), i});
-    } else if (sh.kind() == ShapeKind::Polyhedron) {
-      const auto& P = std::get<ConvexPolyhedron>(sh.v);
-      const int base = static_cast<int>(verts.size());
-      for (const auto& v : P.vertices()) verts.push_back(s.x[i] + s.q[i] * v);
-      for (int f = 0; f < P.numFaces(); ++f) {
-        std::vector<int> fv;
-        for (int v : P.faceVertices(f)) fv.push_back(base + v);
-        polys.push_back(fv);
-        poly_id.push_back(i);
+    switch (sh.kind()) {
+      case ShapeKind::Sphere: pts.push_back({s.x[i], std::get<Sphere>(sh.v).radius_m, i}); break;
+      case ShapeKind::TriSphere: {
+        const auto& t = std::get<TriSphere>(sh.v);
+        for (int k = 0; k < 3; ++k) pts.push_back({s.x[i] + s.q[i] * t.subCentre(k), t.subRadius(), i});
+        break;
       }
+      case ShapeKind::Polyhedron: {
+        const auto& P = std::get<ConvexPolyhedron>(sh.v);
+        const int base = static_cast<int>(verts.size());
+        for (const auto& v : P.vertices()) verts.push_back(s.x[i] + s.q[i] * v);
+        for (int f = 0; f < P.numFaces(); ++f) {
+          std::vector<int> fv;
+          for (int v : P.faceVertices(f)) fv.push_back(base + v);
+          polys.push_back(fv);
+          poly_id.push_back(i);
+        }
+        break;
+      }
+      case ShapeKind::Ellipsoid: {
+        // A latitude-longitude mesh of the surface (12 x 6 quads, triangles at the poles).
+        const Vec3& ax = std::get<Ellipsoid>(sh.v).semi_axes_m;
+        const int nu = 12, nv = 6, base = static_cast<int>(verts.size());
+        auto at = [&](double th, double ph) {
+          return Vec3(s.x[i] + s.q[i] * ax.cwiseProduct(Vec3(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th))));
+        };
+        verts.push_back(at(0, 0));
+        for (int a = 1; a < nv; ++a)
+          for (int b = 0; b < nu; ++b) verts.push_back(at(M_PI * a / nv, 2 * M_PI * b / nu));
+        verts.push_back(at(M_PI, 0));
+        auto ring = [&](int a, int b) { return base + 1 + (a - 1) * nu + (b % nu); };
+        for (int b = 0; b < nu; ++b) {
+          polys.push_back({base, ring(1, b), ring(1, b + 1)});
+          for (int a = 1; a + 1 < nv; ++a) polys.push_back({ring(a, b), ring(a + 1, b), ring(a + 1, b + 1), ring(a, b + 1)});
+          polys.push_back({ring(nv - 1, b), base + 1 + (nv - 1) * nu, ring(nv - 1, b + 1)});
+        }
+        poly_id.insert(poly_id.end(), nu * nv, i);
+        break;
+      }
+      case ShapeKind::Plane:
+      case ShapeKind::Triangle:
+      case ShapeKind::Count: break;  // walls are drawn separately
     }
   }
   std::vector<std::string> files;

@@ -18,13 +18,7 @@
 
 namespace interlock::bed {
 
-const char* grainKindName(GrainKind k) {
-  switch (k) {
-    case GrainKind::Sphere: return "sphere";
-    case GrainKind::TriSphere: return "trisphere";
-    default: return "polyhedron";
-  }
-}
+const char* grainKindName(GrainKind k) { return shapeKindName(k); }
 
 double peakRssMb() {
   rusage ru{};
@@ -92,6 +86,9 @@ void BedSpec::validate(const std::string& where) const {
   need(rest_energy > 0 && max_settle_time_s > 0, "rest_energy and max_settle_time_s must be > 0");
   need(grain.trisphere_spacing_ratio > 0 && grain.trisphere_spacing_ratio <= 2, "trisphere spacing ratio must be in (0, 2]");
   need(grain.poly_vertices >= 4 && grain.poly_templates >= 1, "polyhedra need >= 4 vertices and >= 1 template");
+  need(grain.ellipsoid_elongation > 0 && grain.ellipsoid_elongation <= 1 && grain.ellipsoid_flatness > 0 &&
+           grain.ellipsoid_flatness <= 1,
+       "ellipsoid elongation (b/a) and flatness (c/b) must be in (0, 1]");
   need(threads >= 1, "threads must be >= 1");
 }
 
@@ -123,7 +120,14 @@ std::vector<std::vector<int>> addGrainShapes(World& w, const BedSpec& spec) {
       case GrainKind::TriSphere:
         ids.push_back(w.addShape(TriSphere::fromCircumscribedRadius(ds[c] / tri1, spec.grain.trisphere_spacing_ratio)));
         break;
-      default:
+      case GrainKind::Ellipsoid:
+        ids.push_back(w.addShape(Ellipsoid::fromEquivalentDiameter(ds[c], spec.grain.ellipsoid_elongation,
+                                                                   spec.grain.ellipsoid_flatness)));
+        break;
+      case ShapeKind::Plane:
+      case ShapeKind::Triangle:
+      case ShapeKind::Count: throw std::invalid_argument("bed: a wall is not a grain shape");
+      case GrainKind::Polyhedron:
         for (int t = 0; t < spec.grain.poly_templates; ++t) {
           AngularGrainParams gp;
           gp.n_vertices = spec.grain.poly_vertices;
@@ -157,9 +161,17 @@ std::unique_ptr<World> makeBedBox(const BedSpec& spec) {
   double rh = std::numeric_limits<double>::infinity();
   for (int k = 0; k < w->numShapes(); ++k) {
     const AnyShape& sh = w->shape(k);
-    if (sh.kind() == ShapeKind::Sphere) rh = std::min(rh, std::get<Sphere>(sh.v).radius_m);
-    if (sh.kind() == ShapeKind::TriSphere) rh = std::min(rh, std::get<TriSphere>(sh.v).subRadius());
-    if (sh.kind() == ShapeKind::Polyhedron) rh = std::min(rh, std::get<ConvexPolyhedron>(sh.v).volumeEquivalentRadius());
+    switch (sh.kind()) {
+      case ShapeKind::Sphere: rh = std::min(rh, std::get<Sphere>(sh.v).radius_m); break;
+      case ShapeKind::TriSphere: rh = std::min(rh, std::get<TriSphere>(sh.v).subRadius()); break;
+      case ShapeKind::Polyhedron: rh = std::min(rh, std::get<ConvexPolyhedron>(sh.v).volumeEquivalentRadius()); break;
+      // The smallest semi-axis, not the Hertz radius: a slender grain turns about its long axis
+      // with little inertia, so its contacts ring faster than a sphere's of the same volume.
+      case ShapeKind::Ellipsoid: rh = std::min(rh, std::get<Ellipsoid>(sh.v).semi_axes_m.minCoeff()); break;
+      case ShapeKind::Plane:
+      case ShapeKind::Triangle:
+      case ShapeKind::Count: break;  // walls (the box) set no grain time scale
+    }
   }
   const auto m = soil(spec, spec.settle_friction);
   w->setTimeStep(spec.dt_safety * laws::rayleighTime(rh, m.density_kgm3, m.shearModulus(), m.nu));

@@ -27,6 +27,9 @@
 namespace interlock::bed {
 
 using scenes::GrainKind;
+using scenes::grainKindFromName;
+using scenes::grainKindList;
+using scenes::grainKinds;
 const char* grainKindName(GrainKind k);
 
 /// Distribution of the volume-equivalent diameter, by number.
@@ -48,6 +51,8 @@ struct GrainSpec {
   int poly_vertices = 12;                ///< angular grain generator (shapes/polyhedron.hpp)
   double poly_elongation = 0.8, poly_flatness = 0.8;
   int poly_templates = 8;                ///< distinct random polyhedra per size class
+  /// Ellipsoid axis ratios b/a and c/b (Zingg's elongation and flatness), each in (0, 1].
+  double ellipsoid_elongation = 0.8, ellipsoid_flatness = 0.8;
   /// Volume-equivalent diameter of a tri-sphere of circumscribed radius R with this spacing.
   double trisphereEquivalentDiameter(double R_m) const;
 };

@@ -7,11 +7,24 @@
 
 namespace interlock::scenes {
 
+std::vector<GrainKind> grainKinds() {
+  std::vector<GrainKind> v;
+  for (int k = 0; k < kShapeKinds; ++k)
+    if (isGrainKind(static_cast<ShapeKind>(k))) v.push_back(static_cast<ShapeKind>(k));
+  return v;
+}
+
+std::string grainKindList() {
+  const auto v = grainKinds();
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? (i + 1 == v.size() ? " or " : ", ") : "") + std::string(shapeKindName(v[i]));
+  return s;
+}
+
 GrainKind grainKindFromName(const std::string& s) {
-  if (s == "sphere") return GrainKind::Sphere;
-  if (s == "trisphere") return GrainKind::TriSphere;
-  if (s == "polyhedron") return GrainKind::Polyhedron;
-  throw std::invalid_argument("unknown shape '" + s + "': use sphere, trisphere or polyhedron");
+  for (GrainKind k : grainKinds())
+    if (s == shapeKindName(k)) return k;
+  throw std::invalid_argument("unknown shape '" + s + "': use " + grainKindList());
 }
 
 std::unique_ptr<World> makeSettleBox(const SettleBoxParams& p) {
@@ -20,7 +33,12 @@ std::unique_ptr<World> makeSettleBox(const SettleBoxParams& p) {
   switch (p.kind) {
     case GrainKind::Sphere: shape = w->addShape(Sphere(p.size_m)); break;
     case GrainKind::TriSphere: shape = w->addShape(TriSphere::fromCircumscribedRadius(p.size_m)); break;
-    default: shape = w->addShape(ConvexPolyhedron::box(Vec3::Constant(2 * p.size_m))); break;
+    case GrainKind::Polyhedron: shape = w->addShape(ConvexPolyhedron::box(Vec3::Constant(2 * p.size_m))); break;
+    // Semi-axes (1, 0.75, 0.5) x size: elongation 0.75, flatness 0.67.
+    case GrainKind::Ellipsoid: shape = w->addShape(Ellipsoid(p.size_m * Vec3(1.0, 0.75, 0.5))); break;
+    case ShapeKind::Plane:
+    case ShapeKind::Triangle:
+    case ShapeKind::Count: throw std::invalid_argument("makeSettleBox: a wall is not a grain");
   }
   const double R = w->shape(shape).ref().boundingRadius();
   const double s = p.spacing_m > 0 ? p.spacing_m : 2.2 * R;

@@ -4,14 +4,21 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "contact/scenes.hpp"
 #include "integrate/world.hpp"
 
 namespace interlock::scenes {
 
-enum class GrainKind { Sphere, TriSphere, Polyhedron };
-GrainKind grainKindFromName(const std::string& s);  ///< "sphere" | "trisphere" | "polyhedron"
+/// A grain's shape kind: ShapeKind less the walls (one enum and one name table for both).
+using GrainKind = ShapeKind;
+/// "sphere" | "trisphere" | "polyhedron" | "ellipsoid"; throws std::invalid_argument naming them.
+GrainKind grainKindFromName(const std::string& s);
+/// The grain kinds, in ShapeKind's order (what `--shapes all` means).
+std::vector<GrainKind> grainKinds();
+/// "sphere, trisphere, polyhedron or ellipsoid", for messages.
+std::string grainKindList();
 
 /// A closed box of six plane walls with grains on a simple-cubic lattice and small random
 /// velocities, falling under gravity: the settling benchmark (peers' benchmark A for spheres:

@@ -139,4 +139,25 @@ bool polyhedronPlane(const ConvexPolyhedron& P, const Pose& X_WA, const Pose& X_
   return true;
 }
 
+bool ellipsoidTriangleOverlap(const Ellipsoid& E, const Pose& X_WA, const Triangle& T, const Pose& X_WT) {
+  Vec3 v[3];
+  for (int k = 0; k < 3; ++k) v[k] = X_WA.toBody(X_WT.toWorld(T.v[k])).cwiseQuotient(E.semi_axes_m);
+  int feature = 0;
+  return closestPointOnTriangle(Vec3::Zero(), v[0], v[1], v[2], feature).squaredNorm() <= 1.0;
+}
+
+bool ellipsoidPlane(const Ellipsoid& E, const Pose& X_WA, const Pose& X_WP, Contact& c) {
+  const Vec3 n = X_WP.orientation * Vec3::UnitZ();
+  const double h0 = n.dot(X_WA.position_m - X_WP.position_m);
+  if (h0 > E.boundingRadius()) return false;
+  const Vec3 n_A = X_WA.orientation.conjugate() * n;
+  const Vec3 deepest_A = E.support(-n_A);
+  const double h = h0 + n_A.dot(deepest_A);
+  if (h > 0) return false;
+  c.normal = -n;
+  c.depth_m = -h;
+  c.point_m = X_WA.toWorld(deepest_A) + n * (0.5 * c.depth_m);
+  return true;
+}
+
 }  // namespace interlock::analytic

@@ -35,4 +35,15 @@ bool spherePolyhedron(double r, const Vec3& c_W, const ConvexPolyhedron& P, cons
                       Contact& c);
 bool polyhedronPlane(const ConvexPolyhedron& P, const Pose& X_WA, const Pose& X_WP, Contact& c);
 
+/// Ellipsoid A against the plane wall B: exact. The deepest point is A's support point along the
+/// inward wall normal; depth its depth below the wall (touching counts), normal -n (A -> B), point
+/// at mid-depth above it.
+bool ellipsoidPlane(const Ellipsoid& E, const Pose& X_WA, const Pose& X_WP, Contact& c);
+
+/// Exact overlap decision of an ellipsoid and a triangle (touching counts): in the ellipsoid's
+/// body frame scaled by its semi-axes the ellipsoid is the unit ball and the triangle another
+/// triangle, so they overlap iff that triangle's closest point to the origin is within 1. The
+/// decision only (no depth: the penetration depth is not affine-invariant).
+bool ellipsoidTriangleOverlap(const Ellipsoid& E, const Pose& X_WA, const Triangle& T, const Pose& X_WT);
+
 }  // namespace interlock::analytic

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fcl/geometry/shape/convex.h>
+#include <fcl/geometry/shape/ellipsoid.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/geometry/shape/triangle_p.h>
 #include <fcl/narrowphase/collision.h>
@@ -12,6 +13,7 @@
 #include <memory>
 #include <unordered_map>
 
+#include "contact/analytic.hpp"
 #include "contact/convex_body.hpp"
 
 static_assert(sizeof(ccd_real_t) == sizeof(double), "libccd must be the double-precision build");
@@ -22,8 +24,13 @@ ConvexBody::operator ShapeRef() const {
   switch (kind) {
     case ShapeKind::Sphere: return ShapeRef(*static_cast<const Sphere*>(shape));
     case ShapeKind::Polyhedron: return ShapeRef(*static_cast<const ConvexPolyhedron*>(shape));
-    default: return ShapeRef(*static_cast<const Triangle*>(shape));
+    case ShapeKind::Ellipsoid: return ShapeRef(*static_cast<const Ellipsoid*>(shape));
+    case ShapeKind::Triangle: return ShapeRef(*static_cast<const Triangle*>(shape));
+    case ShapeKind::TriSphere:
+    case ShapeKind::Plane:
+    case ShapeKind::Count: break;
   }
+  throw std::logic_error("ConvexBody: not a convex body kind");
 }
 
 namespace {
@@ -95,7 +102,7 @@ Status ccdQuery(const ConvexBody& A, const ConvexBody& B, const NarrowphaseOptio
            std::isfinite(dir.v[2]) && std::isfinite(pos.v[0]) && std::isfinite(pos.v[1]) &&
            std::isfinite(pos.v[2]);
   };
-  const bool curved = A.kind == ShapeKind::Sphere || B.kind == ShapeKind::Sphere;
+  const bool curved = !isPolytopeKind(A.kind) || !isPolytopeKind(B.kind);  // a sphere or an ellipsoid
   if (opt.backend != Backend::CcdMpr && !curved && !finite()) {
     // libccd's EPA returns NaN when the origin lies on the boundary of the Minkowski difference
     // (exact touching of two polytopes). The exact separating-axis test answers instead.
@@ -154,6 +161,13 @@ std::shared_ptr<fcl::CollisionGeometryd> fclGeometry(const ConvexBody& b) {
   switch (b.kind) {
     case ShapeKind::Sphere:
       return std::make_shared<fcl::Sphered>(static_cast<const Sphere*>(b.shape)->radius_m);
+    case ShapeKind::Ellipsoid: {
+      const Vec3& s = static_cast<const Ellipsoid*>(b.shape)->semi_axes_m;
+      return std::make_shared<fcl::Ellipsoidd>(s.x(), s.y(), s.z());
+    }
+    case ShapeKind::TriSphere:
+    case ShapeKind::Plane:
+    case ShapeKind::Count: throw std::logic_error("fclGeometry: not a convex body kind");
     case ShapeKind::Triangle: {
       // FCL 0.7 has no convex-TriangleP or sphere-TriangleP test (it warns and reports no
       // contact), so a triangle goes to FCL as a flat two-faced Convex.
@@ -162,7 +176,7 @@ std::shared_ptr<fcl::CollisionGeometryd> fclGeometry(const ConvexBody& b) {
       auto faces = std::make_shared<std::vector<int>>(std::vector<int>{3, 0, 1, 2, 3, 0, 2, 1});
       return std::make_shared<fcl::Convexd>(verts, 2, faces);
     }
-    default: {
+    case ShapeKind::Polyhedron: {
       const auto* P = static_cast<const ConvexPolyhedron*>(b.shape);
       auto it = cache.find(b.shape);
       if (it != cache.end() && it->second.nv == P->vertices().size() &&
@@ -181,6 +195,7 @@ std::shared_ptr<fcl::CollisionGeometryd> fclGeometry(const ConvexBody& b) {
       return g;
     }
   }
+  throw std::logic_error("fclGeometry: not a shape kind");
 }
 
 Status fclQuery(const ConvexBody& A, const ConvexBody& B, const NarrowphaseOptions& opt,
@@ -270,6 +285,72 @@ bool depthContradicted(const ConvexBody& A, const ConvexBody& B, const Contact& 
   return bad;
 }
 
+// Ellipsoid pairs on the production backend. libccd's EPA on a curved support is slow (it
+// refines its polytope for up to 500 iterations) and, against a polytope, stops on a face of that
+// approximation: up to ~90 % off the depth on a few pairs in a hundred (scorecard). So: a cheap
+// certificate of separation first; else the overlap decision (exact for a triangle, libccd's MPR
+// otherwise); then the minimum translation by descent on the projected overlap, from last
+// step's normal.
+Status ellipsoidQuery(const ConvexBody& A, const ConvexBody& B, const NarrowphaseOptions& opt, const Vec3& prev_dir,
+                      Contact& c, bool& hit) {
+  ++narrowphaseCounters().queries;
+  hit = false;
+  Vec3 sep;
+  if (findSeparatingDirection(A, B, prev_dir, sep)) {
+    if (opt.warm_dir) *opt.warm_dir = sep;
+    return Status::Ok;
+  }
+  // MPR's penetration: the decision (bar a triangle's, which is exact) and a direction in the
+  // right region to start the descent from (its depth is not the minimum).
+  const double L = A.boundingRadius();
+  CcdObj oa{&A, A.p, 1.0 / L}, ob{&B, A.p, 1.0 / L};
+  ccd_t ccd;
+  CCD_INIT(&ccd);
+  ccd.support1 = ccdSupport, ccd.support2 = ccdSupport, ccd.center1 = ccdCenter, ccd.center2 = ccdCenter;
+  ccd.max_iterations = 500;
+  ccd.mpr_tolerance = opt.rel_tol;
+  ccd_real_t depth = 0;
+  ccd_vec3_t dir, pos;
+  bool overlap = ccdMPRPenetration(&oa, &ob, &ccd, &depth, &dir, &pos) == 0;
+  const Vec3 mpr_dir(dir.v[0], dir.v[1], dir.v[2]);
+  const ConvexBody* E = A.kind == ShapeKind::Ellipsoid ? &A : &B;
+  const ConvexBody* T = A.kind == ShapeKind::Triangle ? &A : B.kind == ShapeKind::Triangle ? &B : nullptr;
+  if (T)
+    overlap = analytic::ellipsoidTriangleOverlap(*static_cast<const Ellipsoid*>(E->shape), Pose{E->p, Quat(E->R)},
+                                                 *static_cast<const Triangle*>(T->shape), Pose{T->p, Quat(T->R)});
+  if (overlap && mpr_dir.allFinite() && mpr_dir.norm() > 0) c.normal = mpr_dir.normalized();
+  else if (prev_dir.squaredNorm() > 0) c.normal = prev_dir.normalized();
+  else c.normal = (B.p - A.p).normalized();
+  if (!c.normal.allFinite()) c.normal = Vec3::UnitZ();
+  if (overlap && (isPolytopeKind(A.kind) || isPolytopeKind(B.kind))) {
+    // Against a polytope the overlap is kinked along its edges, and a descent from MPR's
+    // direction stalls short of the minimum on ~1 pair in 30 (measured); EPA's normal, though
+    // its depth may be far off, starts in the right valley. Two smooth bodies need no EPA.
+    NarrowphaseOptions epa = opt;
+    epa.warm_dir = nullptr;
+    Contact ce;
+    bool he = false;
+    if (ccdQuery(A, B, epa, ce, he) == Status::Ok && he &&
+        projectedOverlap(A, B, ce.normal) < projectedOverlap(A, B, c.normal))
+      c.normal = ce.normal;
+  }
+  const bool found = refineCurvedContact(A, B, prev_dir, c);
+  if (!found) {  // the descent reached a separating direction: a certificate, whatever MPR said
+    if (opt.warm_dir) *opt.warm_dir = c.normal;
+    return Status::Ok;
+  }
+  if (overlap) {
+    hit = true;
+    if (opt.warm_dir) *opt.warm_dir = c.normal;
+    return Status::Ok;
+  }
+  // Separated by the decision, but the descent stalled at a positive local minimum (a kink of a
+  // polytope's support): the global search finds the separating direction for the early out.
+  const auto mo = minimumProjectedOverlap(A, B);
+  if (opt.warm_dir && mo.overlap < 0) *opt.warm_dir = mo.n;
+  return Status::Ok;
+}
+
 Status genericConvex(const ConvexBody& A, const ConvexBody& B, const NarrowphaseOptions& opt,
                      Contact& c, bool& hit) {
   hit = false;
@@ -280,6 +361,8 @@ Status genericConvex(const ConvexBody& A, const ConvexBody& B, const Narrowphase
       projectedOverlap(A, B, opt.warm_dir->normalized()) < 0)
     return Status::Ok;
   const Vec3 prev_dir = opt.warm_dir ? *opt.warm_dir : Vec3::Zero();
+  if (opt.backend == Backend::CcdGjkEpa && (A.kind == ShapeKind::Ellipsoid || B.kind == ShapeKind::Ellipsoid))
+    return ellipsoidQuery(A, B, opt, prev_dir, c, hit);
   Status s;
   switch (opt.backend) {
     case Backend::CcdGjkEpa:
@@ -290,7 +373,7 @@ Status genericConvex(const ConvexBody& A, const ConvexBody& B, const Narrowphase
     case Backend::Sat: return satConvex(A, B, c, hit);
     default: return Status::Unsupported;
   }
-  const bool polytopes = A.kind != ShapeKind::Sphere && B.kind != ShapeKind::Sphere;
+  const bool polytopes = isPolytopeKind(A.kind) && isPolytopeKind(B.kind);
   // Self-check, two support calls: a minimum-translation answer (n, d) has projected overlap
   // exactly d along n. libccd's EPA very rarely returns a grossly wrong depth for a pair that
   // barely touches (seen once in ~3 million queries of a settling cube bed: depth 0.6 of the

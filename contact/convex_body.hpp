@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-/// Internal: a placed convex body (sphere, polyhedron or triangle) for the generic backends.
+/// Internal: a placed convex body (sphere, polyhedron, ellipsoid or triangle) for the generic
+/// backends. Tri-spheres never get here: the pair table splits them into their spheres.
 #include "contact/narrowphase.hpp"
 
 namespace interlock::detail {
@@ -21,7 +22,11 @@ struct ConvexBody {
       case ShapeKind::Polyhedron:
         x_B = static_cast<const ConvexPolyhedron*>(shape)->support(d_B);
         break;
-      default: x_B = static_cast<const Triangle*>(shape)->support(d_B); break;
+      case ShapeKind::Ellipsoid: x_B = static_cast<const Ellipsoid*>(shape)->support(d_B); break;
+      case ShapeKind::Triangle: x_B = static_cast<const Triangle*>(shape)->support(d_B); break;
+      case ShapeKind::TriSphere:
+      case ShapeKind::Plane:
+      case ShapeKind::Count: throw std::logic_error("ConvexBody: a tri-sphere or plane has no single support function here");
     }
     return R * x_B + (p - origin);
   }
@@ -49,5 +54,30 @@ Vec3 polytopeContactPoint(const ConvexBody& A, const ConvexBody& B, const Vec3& 
 /// penetration depth is the minimum of this over all directions; a backend's normal is a valid
 /// minimum-translation direction iff its overlap equals the exact depth.
 double projectedOverlap(const ConvexBody& A, const ConvexBody& B, const Vec3& n);
+
+/// The reference for pairs with a curved body (ellipsoids), where no exact SAT exists: the
+/// minimum over unit n of projectedOverlap, found by sampling 600 directions (a Fibonacci sphere
+/// and the centre line) and refining the best six by pattern search on the sphere down to 1e-12
+/// rad. overlap > 0: the pair overlaps by that depth along n (A -> B); < 0: separated (a
+/// separating direction was found, and the search stopped there).
+/// Curved pairs (an ellipsoid with anything but a plane): libccd's EPA stops on a face of its
+/// polytope approximation of the Minkowski difference, which against a polytope misses the depth
+/// by up to ~90 % on a few pairs in a hundred (interlock scorecard). The answer c is refined to
+/// the nearest local minimum of the projected overlap, by projected gradient descent on the sphere
+/// from the best of EPA's normal, the centre line, prev_dir (if non-zero) and the polytopes' face
+/// normals; the point is put at mid-depth from the deepest point of the strictly convex side. Returns false when one
+/// of those directions separates the pair (then there is no contact, and c.normal is that
+/// separating direction: a certificate).
+bool refineCurvedContact(const ConvexBody& A, const ConvexBody& B, const Vec3& prev_dir, Contact& c);
+
+/// A cheap certificate of separation: the first of the centre line, prev_dir (if non-zero) and
+/// the polytopes' face normals along which the projected overlap is negative.
+bool findSeparatingDirection(const ConvexBody& A, const ConvexBody& B, const Vec3& prev_dir, Vec3& n);
+
+struct OverlapMinimum {
+  double overlap;
+  Vec3 n;
+};
+OverlapMinimum minimumProjectedOverlap(const ConvexBody& A, const ConvexBody& B);
 
 }  // namespace interlock::detail

@@ -126,6 +126,13 @@ Status polyPlane(const ShapeRef& a, const Pose& Xa, const ShapeRef&, const Pose&
   return Status::Ok;
 }
 
+Status ellipsoidPlane(const ShapeRef& a, const Pose& Xa, const ShapeRef&, const Pose& Xb,
+                      const NarrowphaseOptions&, Manifold& out) {
+  Contact c;
+  if (analytic::ellipsoidPlane(a.as<Ellipsoid>(), Xa, Xb, c)) out.push(c);
+  return Status::Ok;
+}
+
 const Table& table();
 
 // Compound A: each sub-sphere goes back through the table against B.
@@ -171,8 +178,21 @@ Table build() {
   REG(Polyhedron, Polyhedron, generic);
   REG(Polyhedron, Plane, polyPlane);
   REG(Polyhedron, Triangle, generic);
+  // Ellipsoids: generic GJK/EPA on their support function, exact analytic against planes.
+  REG(Sphere, Ellipsoid, generic);
+  REG(TriSphere, Ellipsoid, trisphereAny);
+  REG(Ellipsoid, Polyhedron, generic);
+  REG(Ellipsoid, Ellipsoid, generic);
+  REG(Ellipsoid, Plane, ellipsoidPlane);
+  REG(Ellipsoid, Triangle, generic);
 #undef REG
-  // Plane-plane, plane-triangle, triangle-triangle stay empty: walls do not collide.
+  // Plane-plane, plane-triangle, triangle-triangle stay empty: walls do not collide. Every other
+  // cell must be filled: a grain kind added to ShapeKind without its registrations stops here.
+  for (int a = 0; a < kShapeKinds; ++a)
+    for (int b = 0; b < kShapeKinds; ++b)
+      if (!t.fn[a][b] && (isGrainKind(static_cast<K>(a)) || isGrainKind(static_cast<K>(b))))
+        throw std::logic_error(std::string("pair table: no narrowphase for ") + shapeKindName(static_cast<K>(a)) +
+                               "-" + shapeKindName(static_cast<K>(b)) + " (register it in contact/dispatch.cpp build())");
   return t;
 }
 

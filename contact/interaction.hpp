@@ -101,9 +101,12 @@ struct Body {
   double m, I;
 };
 
-/// Force on B [N] and torques on A and B [N m] (about their centres) of one contact.
+/// Force on B [N] and torques on A and B [N m] (about their centres) of one contact. Zero by
+/// default: the world stores one per listed pair and checkpoints them all, so an entry that was
+/// never written must be zeros, not whatever the stack held (which made a resumed bed's file
+/// differ from an uninterrupted one's in those unused bytes).
 struct Wrench {
-  Vec3 F_B, tau_A, tau_B;
+  Vec3 F_B = Vec3::Zero(), tau_A = Vec3::Zero(), tau_B = Vec3::Zero();
 };
 
 /// Per-contact history of every sub-model that keeps one.

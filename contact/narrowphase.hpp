@@ -14,7 +14,8 @@
 ///                    every backend alike): centroid of the overlap of the two contact features
 ///                    seen along the normal (face-face: clipped polygon; edge-edge: crossing;
 ///                    vertex-face: the vertex). Polyhedron-plane: penetration-weighted centroid
-///                    of the submerged vertices;
+///                    of the submerged vertices. Ellipsoid pairs: a half depth from the
+///                    ellipsoid's deepest point along the normal;
 ///           sub_a/b  index of the sub-body that touches (tri-sphere sphere 0..2, mesh triangle).
 ///   Touching (depth exactly 0) counts as contact. Within a relative band of about 1e-9 of the
 ///   grain size a backend may decide either way; a contact that shallow carries no force.
@@ -30,15 +31,20 @@
 /// ccd-gjk-epa-raw row shows it again).
 ///
 /// COVERAGE (A down, B across; 'a' analytic override, 'g' generic GJK/EPA backend,
+///           'e' generic with the ellipsoid refinement (backends.cpp ellipsoidQuery: the
+///           minimum translation by descent on the projected overlap),
 ///           'c' compound forwarded per sub-sphere, '.' deliberately empty)
-///                 sphere  trisph  poly   plane  triangle
-///   sphere          a       c      a      a      a
-///   trisphere       c       c      c      c      c
-///   polyhedron      a       c      g      a      g
-///   plane           a       c      a      .      .
-///   triangle        a       c      g      .      .
+///                 sphere  trisph  poly   ellips  plane  triangle
+///   sphere          a       c      a      e       a      a
+///   trisphere       c       c      c      c       c      c
+///   polyhedron      a       c      g      e       a      g
+///   ellipsoid       e       c      e      e       a      e
+///   plane           a       c      a      a       .      .
+///   triangle        a       c      g      e       .      .
 /// The lower triangle is the upper one swapped (normal flipped). Every 'a' cell that has a
-/// generic counterpart (sphere-sphere, sphere-poly, sphere-triangle) is tested against it.
+/// generic counterpart (sphere-sphere, sphere-poly, sphere-triangle) is tested against it; the
+/// ellipsoid cells against a round ellipsoid's sphere answers and the certificate scorecard.
+/// The table refuses to build with an empty cell that involves a grain kind.
 #include <array>
 #include <optional>
 #include <string>

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "contact/convex_body.hpp"
 #include "shapes/rng.hpp"
 
 namespace interlock::scenes {
@@ -15,12 +16,16 @@ const char* pairTypeName(PairType t) {
     case PairType::SphereTriangle: return "sphere-triangle";
     case PairType::SphereSphere: return "sphere-sphere";
     case PairType::TriSpherePoly: return "trisphere-poly";
+    case PairType::EllipsoidEllipsoid: return "ellipsoid-ellipsoid";
+    case PairType::EllipsoidPoly: return "ellipsoid-poly";
+    case PairType::EllipsoidTriangle: return "ellipsoid-triangle";
   }
   return "?";
 }
 std::vector<PairType> allPairTypes() {
-  return {PairType::PolyPoly,       PairType::PolyTriangle, PairType::SpherePoly,
-          PairType::SphereTriangle, PairType::SphereSphere, PairType::TriSpherePoly};
+  return {PairType::PolyPoly,           PairType::PolyTriangle,  PairType::SpherePoly,
+          PairType::SphereTriangle,     PairType::SphereSphere,  PairType::TriSpherePoly,
+          PairType::EllipsoidEllipsoid, PairType::EllipsoidPoly, PairType::EllipsoidTriangle};
 }
 
 namespace {
@@ -45,6 +50,9 @@ ConvexPolyhedron grain(Rng& rng) {
   p.seed = rng.next();
   return generateAngularGrain(p);
 }
+Ellipsoid ellipsoidGrain(Rng& rng) {
+  return Ellipsoid::fromEquivalentDiameter(rng.uniform(3e-3, 8e-3), rng.uniform(0.5, 1.0), rng.uniform(0.5, 1.0));
+}
 Triangle triangleOfSize(Rng& rng, double size) {
   Triangle t;
   // A random, reasonably shaped triangle about its centroid.
@@ -57,6 +65,13 @@ Triangle triangleOfSize(Rng& rng, double size) {
   return t;
 }
 bool exactHit(const PairCase& pc) {
+  if (pc.a.kind() == ShapeKind::Ellipsoid || pc.b.kind() == ShapeKind::Ellipsoid) {
+    // No exact SAT for a curved body: the placement uses the production query. It only has to
+    // put the pair near touching (the scorecard's reference is computed once per pair, apart).
+    Manifold m;
+    collide(pc.a.ref(), pc.Xa, pc.b.ref(), pc.Xb, NarrowphaseOptions{}, m);
+    return m.n > 0;
+  }
   NarrowphaseOptions o;
   o.backend = Backend::Sat;
   o.analytic = true;
@@ -86,18 +101,29 @@ std::vector<PairCase> randomPairs(PairType type, int n, const RandomPairConfig& 
         case PairType::TriSpherePoly:
           return TriSphere::fromCircumscribedRadius(0.5 * rng.uniform(3e-3, 8e-3),
                                                     rng.uniform(0.6, 1.6));
-        default: return grain(rng);
+        case PairType::EllipsoidEllipsoid:
+        case PairType::EllipsoidPoly:
+        case PairType::EllipsoidTriangle: return ellipsoidGrain(rng);
+        case PairType::PolyPoly:
+        case PairType::PolyTriangle: return grain(rng);
       }
+      throw std::logic_error("randomPairs: unknown pair type");
     };
     AnyShape a = makeA();
     const double size = a.ref().boundingRadius();
     auto makeB = [&]() -> AnyShape {
       switch (type) {
         case PairType::PolyTriangle:
+        case PairType::EllipsoidTriangle:
         case PairType::SphereTriangle: return triangleOfSize(rng, size * rng.uniform(1.0, 3.0));
         case PairType::SphereSphere: return Sphere(0.5 * rng.uniform(3e-3, 8e-3));
-        default: return grain(rng);
+        case PairType::EllipsoidEllipsoid: return ellipsoidGrain(rng);
+        case PairType::PolyPoly:
+        case PairType::SpherePoly:
+        case PairType::TriSpherePoly:
+        case PairType::EllipsoidPoly: return grain(rng);
       }
+      throw std::logic_error("randomPairs: unknown pair type");
     };
     AnyShape b = makeB();
     Pose Xa, Xb;

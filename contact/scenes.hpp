@@ -10,7 +10,10 @@
 
 namespace interlock::scenes {
 
-enum class PairType { PolyPoly, PolyTriangle, SpherePoly, SphereTriangle, SphereSphere, TriSpherePoly };
+enum class PairType {
+  PolyPoly, PolyTriangle, SpherePoly, SphereTriangle, SphereSphere, TriSpherePoly,
+  EllipsoidEllipsoid, EllipsoidPoly, EllipsoidTriangle
+};
 const char* pairTypeName(PairType t);
 std::vector<PairType> allPairTypes();
 
@@ -30,7 +33,7 @@ struct RandomPairConfig {
 };
 
 /// `n` seeded random pairs of one type: angular grains of 3-8 mm (4-16 vertices, random
-/// elongation and flatness), random orientations. Most sit within +-contact_band of touching
+/// elongation and flatness), ellipsoids of the same sizes and aspect ranges, random orientations. Most sit within +-contact_band of touching
 /// along a random approach direction; deep_fraction overlap deeply.
 std::vector<PairCase> randomPairs(PairType type, int n, const RandomPairConfig& cfg);
 

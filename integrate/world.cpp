@@ -150,7 +150,17 @@ int World::addParticle(int shape, int material, const Pose& X, const Vec3& v, co
       hertz_r = s.volumeEquivalentRadius();  // EDEM-style polyhedral Hertz radius
       break;
     }
-    default: throw std::invalid_argument("addParticle: walls are added with addPlane/addMesh");
+    case ShapeKind::Ellipsoid: {
+      const auto& s = std::get<Ellipsoid>(sh.v);
+      mp = s.massProperties(rho);
+      // The volume-equivalent radius, as for polyhedra: one radius per grain, not the local
+      // curvature at the contact point (which would differ by up to the aspect ratio squared).
+      hertz_r = s.volumeEquivalentRadius();
+      break;
+    }
+    case ShapeKind::Plane:
+    case ShapeKind::Triangle:
+    case ShapeKind::Count: throw std::invalid_argument("addParticle: walls are added with addPlane/addMesh");
   }
   s_.x.push_back(X.position_m);
   s_.q.push_back(X.orientation.normalized());
@@ -829,7 +839,10 @@ void World::save(binio::Writer& w) const {
         break;
       }
       case ShapeKind::Polyhedron: std::get<ConvexPolyhedron>(sh.v).serialize(w); break;
-      default: throw std::logic_error("save: walls are not particle shapes");
+      case ShapeKind::Ellipsoid: w.vec3(std::get<Ellipsoid>(sh.v).semi_axes_m); break;
+      case ShapeKind::Plane:
+      case ShapeKind::Triangle:
+      case ShapeKind::Count: throw std::logic_error("save: walls are not particle shapes");
     }
   }
   w.pod<std::uint64_t>(materials_.size());
@@ -892,18 +905,31 @@ std::unique_ptr<World> World::load(binio::Reader& r, int threads) {
   const auto ns = r.pod<std::uint64_t>();
   for (std::uint64_t k = 0; k < ns; ++k) {
     const int kind = r.pod<int>();
-    if (kind == static_cast<int>(ShapeKind::Sphere)) {
-      const double rad = r.pod<double>();
-      if (!(rad > 0)) r.fail("sphere radius is not positive");
-      W->addShape(Sphere(rad));
-    } else if (kind == static_cast<int>(ShapeKind::TriSphere)) {
-      const double sr = r.pod<double>(), sp = r.pod<double>();
-      if (!(sr > 0 && sp > 0)) r.fail("tri-sphere radius or spacing is not positive");
-      W->addShape(TriSphere(sr, sp));
-    } else if (kind == static_cast<int>(ShapeKind::Polyhedron)) {
-      W->addShape(ConvexPolyhedron::deserialize(r));
-    } else {
+    if (kind < 0 || kind >= kShapeKinds || !isGrainKind(static_cast<ShapeKind>(kind)))
       r.fail("unknown shape kind " + std::to_string(kind));
+    switch (static_cast<ShapeKind>(kind)) {
+      case ShapeKind::Sphere: {
+        const double rad = r.pod<double>();
+        if (!(rad > 0)) r.fail("sphere radius is not positive");
+        W->addShape(Sphere(rad));
+        break;
+      }
+      case ShapeKind::TriSphere: {
+        const double sr = r.pod<double>(), sp = r.pod<double>();
+        if (!(sr > 0 && sp > 0)) r.fail("tri-sphere radius or spacing is not positive");
+        W->addShape(TriSphere(sr, sp));
+        break;
+      }
+      case ShapeKind::Polyhedron: W->addShape(ConvexPolyhedron::deserialize(r)); break;
+      case ShapeKind::Ellipsoid: {
+        const Vec3 s = r.vec3();
+        if (!(s.minCoeff() > 0) || !s.allFinite()) r.fail("ellipsoid semi-axes are not positive");
+        W->addShape(Ellipsoid(s));
+        break;
+      }
+      case ShapeKind::Plane:
+      case ShapeKind::Triangle:
+      case ShapeKind::Count: r.fail("unknown shape kind " + std::to_string(kind));
     }
   }
   r.section("materials");

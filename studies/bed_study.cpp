@@ -24,7 +24,7 @@ using nlohmann::json;
 
 namespace {
 json specToJson(const bed::BedSpec& s) {
-  return json{{"name", s.name},
+  json j{{"name", s.name},
               {"length_m", s.length_m},
               {"width_m", s.width_m},
               {"depth_m", s.depth_m},
@@ -58,6 +58,11 @@ json specToJson(const bed::BedSpec& s) {
                 {"cohesion_Jm3", s.material.cohesion_Jm3},
                 {"wall_friction", s.wall_friction}}},
               {"grains_per_layer", s.grainsPerLayer()}};
+  // Only ellipsoid beds carry their axis ratios: the spec (and so the fingerprint that decides
+  // whether a cached bed is reused) of every other bed stays what it was before ellipsoids.
+  if (s.grain.kind == bed::GrainKind::Ellipsoid)
+    j["grain"]["ellipsoid"] = {{"elongation", s.grain.ellipsoid_elongation}, {"flatness", s.grain.ellipsoid_flatness}};
+  return j;
 }
 
 json reportToJson(const bed::BedReport& r) {

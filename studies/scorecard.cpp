@@ -9,6 +9,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "contact/analytic.hpp"
 #include "contact/convex_body.hpp"
 
 namespace interlock::studies {
@@ -25,6 +26,9 @@ struct Ref {
 };
 
 bool polyType(PairType t) { return t == PairType::PolyPoly || t == PairType::PolyTriangle; }
+bool ellipsoidType(PairType t) {
+  return t == PairType::EllipsoidEllipsoid || t == PairType::EllipsoidPoly || t == PairType::EllipsoidTriangle;
+}
 
 // Signed overlap along the best separating axis (exact SAT quantity; < 0 means separated).
 double satSigned(const PairCase& pc) {
@@ -52,6 +56,22 @@ double satSigned(const PairCase& pc) {
 
 Ref reference(const PairCase& pc) {
   Ref r;
+  if (ellipsoidType(pc.type)) {
+    // No closed form and no exact SAT: the direct minimisation of the projected overlap.
+    const detail::ConvexBody A(pc.a.ref(), pc.Xa), B(pc.b.ref(), pc.Xb);
+    const auto mo = detail::minimumProjectedOverlap(A, B);
+    // Ellipsoid and triangle: the decision is exact (a shallow overlap can hide from the search).
+    const bool hit = pc.type == PairType::EllipsoidTriangle
+                         ? analytic::ellipsoidTriangleOverlap(pc.a.ref().as<Ellipsoid>(), pc.Xa, pc.b.ref().as<Triangle>(), pc.Xb)
+                         : mo.overlap >= 0;
+    if (hit) {
+      Contact c;
+      c.normal = mo.n, c.depth_m = std::max(0.0, mo.overlap), c.point_m = Vec3::Zero();
+      r.m.push(c);
+    }
+    r.ambiguous = std::abs(mo.overlap) < kBand * pc.size_m;
+    return r;
+  }
   NarrowphaseOptions o;
   o.backend = Backend::Sat;
   o.analytic = true;
@@ -120,6 +140,8 @@ std::vector<ScoreRow> runScorecard(const ScorecardConfig& cfg) {
         NarrowphaseOptions o;
         o.backend = b;
         o.analytic = false;
+        Vec3 certificate = Vec3::Zero();  // where the backend leaves its separating direction
+        if (ellipsoidType(t)) o.warm_dir = &certificate;
         Manifold m;
         Status st;
         try {
@@ -136,6 +158,47 @@ std::vector<ScoreRow> runScorecard(const ScorecardConfig& cfg) {
         if (st != Status::Ok) {
           ++row.failures;
           note(statusName(st));
+          continue;
+        }
+        if (ellipsoidType(t)) {
+          // Curved pairs, scored one-sidedly against certificates: any direction's projected
+          // overlap bounds the depth from above, and a negative one proves separation. The
+          // reference (the best of 600+ directions, each refined) is such a bound, so a backend
+          // depth above it by more than 1 % is an error, one below it is not (the backend found
+          // a better direction than the search). A contact the reference proves separated, or a
+          // "no contact" the backend cannot back with a separating direction while the reference
+          // sees overlap, is a wrong decision.
+          const detail::ConvexBody A(pc.a.ref(), pc.Xa), B(pc.b.ref(), pc.Xb);
+          const bool ref_hit = ref.m.n > 0;
+          if (m.n == 0) {
+            const bool certified = certificate.squaredNorm() > 0 && detail::projectedOverlap(A, B, certificate.normalized()) < 0;
+            if (ref_hit && !certified && !ref.ambiguous) {
+              ++row.wrong_decisions;
+              note("missed contact (no separating direction; reference depth " + std::to_string(ref.m.c[0].depth_m / pc.size_m) + " of the size)");
+            }
+            continue;
+          }
+          if (!ref_hit) {
+            if (!ref.ambiguous) {
+              ++row.wrong_decisions;
+              note("false contact (the reference found a separating direction)");
+            }
+            continue;
+          }
+          const Contact& cb = m.c[0];
+          const double dref = ref.m.c[0].depth_m, d = cb.depth_m;
+          // The backend's depth must be the overlap along its own normal (else it is no bound).
+          const double own = detail::projectedOverlap(A, B, cb.normal);
+          const double err = std::max(std::abs(own - d), d - dref);
+          const double rel = std::max(0.0, dref > 1e-6 * pc.size_m ? err / dref : err / pc.size_m);
+          derr.push_back(rel);
+          if (err > 0.01 * dref + kBand * pc.size_m) {
+            ++row.depth_over_tol;
+            note("depth " + std::to_string(d) + " vs " + std::to_string(dref) + " (own normal: " + std::to_string(own) + ")");
+          }
+          nerr.push_back(own <= dref * (1 + 1e-9) + 1e-12 * pc.size_m
+                             ? 0.0
+                             : std::acos(std::clamp(cb.normal.dot(ref.m.c[0].normal), -1.0, 1.0)) * 180 / M_PI);
           continue;
         }
         // Match sub-contacts by sub-body (tri-sphere: the sphere index).

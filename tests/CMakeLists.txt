@@ -11,9 +11,11 @@ function(interlock_test name label layer)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} ENVIRONMENT OMP_WAIT_POLICY=PASSIVE DISCOVERY_TIMEOUT 60)
 endfunction()
 
-interlock_test(test_shapes unit interlock_shapes unit/shapes/test_sphere_trisphere.cpp unit/shapes/test_polyhedron.cpp)
+interlock_test(test_shapes unit interlock_shapes unit/shapes/test_sphere_trisphere.cpp unit/shapes/test_polyhedron.cpp
+               unit/shapes/test_ellipsoid.cpp)
 interlock_test(test_contact unit interlock_contact unit/contact/test_pair_table.cpp unit/contact/test_analytic.cpp
-               unit/contact/test_mesh.cpp unit/contact/test_laws.cpp unit/contact/test_interaction.cpp)
+               unit/contact/test_mesh.cpp unit/contact/test_laws.cpp unit/contact/test_interaction.cpp
+               unit/contact/test_ellipsoid_contact.cpp)
 target_compile_definitions(test_contact PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 interlock_test(test_integrate unit interlock_integrate unit/integrate/test_world.cpp)
 interlock_test(test_bed unit interlock_bed unit/bed/test_bed.cpp)

@@ -81,8 +81,8 @@ int main(int argc, char** argv) {
   std::string b_shape = "sphere";
   int b_particles = 20000, b_steps = 20000, b_threads = 2;
   double b_dt = 1e-5, b_size = 0;
-  settle->add_option("--shape", b_shape, "sphere | trisphere | polyhedron")
-      ->check(CLI::IsMember({"sphere", "trisphere", "polyhedron"}));
+  settle->add_option("--shape", b_shape, "sphere | trisphere | polyhedron | ellipsoid")
+      ->check(CLI::IsMember({"sphere", "trisphere", "polyhedron", "ellipsoid"}));
   settle->add_option("--particles", b_particles, "number of grains")->check(CLI::PositiveNumber);
   settle->add_option("--steps", b_steps, "time steps")->check(CLI::PositiveNumber);
   settle->add_option("--threads", b_threads, "OpenMP threads")->check(CLI::PositiveNumber);
@@ -331,6 +331,8 @@ int main(int argc, char** argv) {
       if (p.kind == scenes::GrainKind::Sphere) p.size_m = 2e-3, p.spacing_m = 4.4e-3;
       if (p.kind == scenes::GrainKind::Polyhedron) p.size_m = 2e-3, p.spacing_m = 7.2e-3;
       if (p.kind == scenes::GrainKind::TriSphere) p.size_m = 3.9e-3;
+      // Ellipsoids: semi-axes 2, 1.5, 1 mm (the settle box scales (1, 0.75, 0.5) by size).
+      if (p.kind == scenes::GrainKind::Ellipsoid) p.size_m = 2e-3;
       if (b_size > 0) p.size_m = b_size, p.spacing_m = 0;
       auto r = studies::runSettleBench(p, b_steps);
       r.shape = b_shape;

@@ -41,13 +41,14 @@ bed::BedSpec readBedSpec(const Reader& r) {
   if (r.has("grain")) {
     const Reader g = r.child("grain");
     g.onlyKeys({"shape", "equivalent_diameter_m", "circumscribed_radius_m", "distribution", "spread", "classes",
-                "trisphere_spacing_ratio", "polyhedron"});
+                "trisphere_spacing_ratio", "polyhedron", "ellipsoid"});
     if (g.has("shape")) {
       const std::string sh = g.text("shape");
-      if (sh == "sphere") s.grain.kind = bed::GrainKind::Sphere;
-      else if (sh == "trisphere") s.grain.kind = bed::GrainKind::TriSphere;
-      else if (sh == "polyhedron") s.grain.kind = bed::GrainKind::Polyhedron;
-      else g.fail("shape", "'" + sh + "' is not a grain shape; use sphere, trisphere or polyhedron");
+      try {
+        s.grain.kind = bed::grainKindFromName(sh);
+      } catch (const std::invalid_argument&) {
+        g.fail("shape", "'" + sh + "' is not a grain shape; use " + bed::grainKindList());
+      }
     }
     s.grain.trisphere_spacing_ratio = g.number("trisphere_spacing_ratio", 0.05, 2, "(spacing / sub-radius)",
                                                s.grain.trisphere_spacing_ratio);
@@ -71,6 +72,12 @@ bed::BedSpec readBedSpec(const Reader& r) {
       s.grain.poly_elongation = p.number("elongation", 0.2, 1, "(b/a)", s.grain.poly_elongation);
       s.grain.poly_flatness = p.number("flatness", 0.2, 1, "(c/b)", s.grain.poly_flatness);
       s.grain.poly_templates = static_cast<int>(p.number("templates", 1, 64, "(count)", s.grain.poly_templates));
+    }
+    if (g.has("ellipsoid")) {
+      const Reader e = g.child("ellipsoid");
+      e.onlyKeys({"elongation", "flatness"});
+      s.grain.ellipsoid_elongation = e.number("elongation", 0.2, 1, "(b/a)", s.grain.ellipsoid_elongation);
+      s.grain.ellipsoid_flatness = e.number("flatness", 0.2, 1, "(c/b)", s.grain.ellipsoid_flatness);
     }
   }
   if (r.has("material")) {

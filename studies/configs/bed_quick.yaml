@@ -16,11 +16,12 @@ bed:
   closed_loop: true
   seed: 1
 grain:
-  shape: trisphere        # sphere | trisphere | polyhedron
+  shape: trisphere        # sphere | trisphere | polyhedron | ellipsoid
   circumscribed_radius_m: 0.009   # or equivalent_diameter_m (any shape)
   distribution: mono      # mono | uniform (spread = d_max/d_min) | lognormal (spread = sigma of ln d)
   trisphere_spacing_ratio: 1.0
   polyhedron: {vertices: 12, elongation: 0.8, flatness: 0.8, templates: 8}
+  ellipsoid: {elongation: 0.8, flatness: 0.8}   # b/a and c/b (Zingg); 1, 1 is the sphere
 material:
   shear_modulus_Pa: 5.0e7
   poisson: 0.3

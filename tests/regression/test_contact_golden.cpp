@@ -21,9 +21,15 @@ std::vector<std::vector<double>> compute() {
   scenes::RandomPairConfig rc;
   rc.seed = 77;
   std::vector<scenes::PairCase> cases;
-  for (auto t : scenes::allPairTypes())
+  // Pair types added later (the ellipsoid's, 2026-12-18) come after the hard cases, so that the
+  // rows of the older types keep their indices in the golden file.
+  const auto all = scenes::allPairTypes();
+  const std::vector<scenes::PairType> first(all.begin(), all.begin() + 6), later(all.begin() + 6, all.end());
+  for (auto t : first)
     for (auto& pc : scenes::randomPairs(t, 25, rc)) cases.push_back(std::move(pc));
   for (auto& h : scenes::hardCases()) cases.push_back(std::move(h));
+  for (auto t : later)
+    for (auto& pc : scenes::randomPairs(t, 25, rc)) cases.push_back(std::move(pc));
   for (size_t i = 0; i < cases.size(); ++i) {
     const auto& pc = cases[i];
     Manifold m;

@@ -161,20 +161,16 @@ TEST(Walls, PlaneAndLargeTriangleMeshGiveTheSameRebound) {
   EXPECT_LT((a.second - b.second).norm(), 1e-9 * a.second.norm());
 }
 
-std::string kindName(scenes::GrainKind k) {
-  switch (k) {
-    case scenes::GrainKind::Sphere: return "sphere";
-    case scenes::GrainKind::TriSphere: return "trisphere";
-    default: return "polyhedron";
-  }
-}
+std::string kindName(scenes::GrainKind k) { return shapeKindName(k); }
 
 class SettledBed : public ::testing::TestWithParam<scenes::GrainKind> {};
 
 TEST_P(SettledBed, ComesToRest) {
   scenes::SettleBoxParams p;
   p.kind = GetParam();
-  p.particles = p.kind == scenes::GrainKind::Polyhedron ? 125 : 216;
+  // An ellipsoid grain-step costs ~4x a cube's (2x per contact, at twice the contacts: the curved
+  // narrowphase refines each contact by descent): 64 keep the test near the polyhedra's time.
+  p.particles = p.kind == scenes::GrainKind::Polyhedron ? 125 : p.kind == scenes::GrainKind::Ellipsoid ? 64 : 216;
   p.size_m = p.kind == scenes::GrainKind::Polyhedron ? 1.5e-3 : 2e-3;
   p.material.E_Pa = 5e7;
   p.material.restitution = 0.3;
@@ -207,8 +203,7 @@ TEST_P(SettledBed, SameResultAtOneAndTwoThreads) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, SettledBed,
-                         ::testing::Values(scenes::GrainKind::Sphere, scenes::GrainKind::TriSphere,
-                                           scenes::GrainKind::Polyhedron),
+                         ::testing::ValuesIn(scenes::grainKinds()),
                          [](const auto& info) { return kindName(info.param); });
 
 TEST(InstabilityGuard, TooLargeTimeStepStopsWithStepParticleAndAdvice) {

@@ -5,6 +5,8 @@
 // failure, and every depth is within 1 % (+1e-9 of the grain size).
 #include <gtest/gtest.h>
 
+#include <iostream>
+
 #include "studies/scorecard.hpp"
 
 using namespace interlock;
@@ -52,5 +54,30 @@ TEST(NarrowphaseScorecard, BackendFailuresAreCountedAndSurfaced) {
     EXPECT_EQ(r.pairs, 50 + 10) << r.backend;  // every pair scored, none dropped
     // Every failure is accounted for by an example or a count, never lost.
     if (r.failures + r.wrong_decisions + r.depth_over_tol > 0) EXPECT_FALSE(r.failure_examples.empty());
+  }
+}
+
+TEST(NarrowphaseScorecard, EllipsoidPairsAgreeWithTheDirectMinimumOfTheOverlap) {
+  // Ellipsoids have no exact SAT. Scored against certificates (studies/scorecard.cpp): the
+  // reference is the minimum of the projected overlap over 600+ refined directions (an upper
+  // bound on the depth), decisions against an ellipsoid-triangle test that is exact. Without the
+  // refinement of EPA's answer (contact/overlap_reference.cpp) 34 of 300 ellipsoid-polyhedron
+  // depths were off by more than 1 % (up to 90 %).
+  studies::ScorecardConfig cfg;
+  cfg.pairs_per_type = 300;
+  cfg.seed = 2027;
+  cfg.hard_cases = false;
+  cfg.backends = {kDefaultBackend};
+  cfg.types = {scenes::PairType::EllipsoidEllipsoid, scenes::PairType::EllipsoidPoly, scenes::PairType::EllipsoidTriangle};
+  const auto rows = studies::runScorecard(cfg);
+  studies::printScorecard(rows, std::cout);
+  ASSERT_EQ(rows.size(), 3u);
+  // Two smooth bodies: Newton on the sphere reaches the minimum to rounding.
+  EXPECT_LT(rows[0].depth_err_max, 1e-9) << rows[0].pair_type;
+  for (const auto& r : rows) {
+    EXPECT_EQ(r.failures, 0) << r.pair_type;
+    EXPECT_EQ(r.wrong_decisions, 0) << r.pair_type;
+    EXPECT_EQ(r.depth_over_tol, 0) << r.pair_type;
+    for (const auto& e : r.failure_examples) ADD_FAILURE() << r.pair_type << ": " << e;
   }
 }

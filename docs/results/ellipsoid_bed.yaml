@@ -1,0 +1,33 @@
+# interlock bed studies/configs/bed_quick.yaml — the quick preset written out, every field shown.
+# Any field may be left out (the preset's value is used) or changed.
+preset: quick
+bed:
+  name: quick
+  length_m: 0.20          # box x (wheel travel)
+  width_m: 0.10           # box y
+  depth_m: 0.05           # bed depth: layers x grains per layer fill it at the target packing
+  layers: 2               # each layer >= 2 grain sizes thick
+  target_packing: 0.62    # solid fraction (Johnson et al.'s best fit)
+  tolerance: 0.01
+  settle_friction: 0.9    # the loose deposit
+  min_friction: 0.0
+  run_friction: 0.8       # the friction the bed is used at
+  max_trials: 6
+  closed_loop: true
+  seed: 1
+grain:
+  shape: ellipsoid        # sphere | trisphere | polyhedron
+  equivalent_diameter_m: 0.012   # or equivalent_diameter_m (any shape)
+  distribution: mono      # mono | uniform (spread = d_max/d_min) | lognormal (spread = sigma of ln d)
+  trisphere_spacing_ratio: 1.0
+  polyhedron: {vertices: 12, elongation: 0.8, flatness: 0.8, templates: 8}
+material:
+  shear_modulus_Pa: 5.0e7
+  poisson: 0.3
+  density_kgm3: 2875
+  restitution: 0.5
+  wall_friction: 0.5
+run:
+  dt_safety: 0.2          # time step = 0.2 x the smallest Rayleigh time
+  rest_energy: 1.0e-5     # at rest: kinetic energy below 1e-5 x (total mass x g x grain size)
+  max_settle_time_s: 1.0

@@ -95,15 +95,22 @@ std::pair<double, Vec3> descend(const ConvexBody& A, const ConvexBody& B, Vec3 n
       if (!isPolytopeKind(P->kind)) continue;
       const double sign = P == &A ? 1.0 : -1.0;  // A's support is taken along n, B's along -n
       const Vec3 d_B = P->R.transpose() * (sign * n);
-      std::vector<Vec3> verts;
-      if (P->kind == ShapeKind::Polyhedron) verts = static_cast<const ConvexPolyhedron*>(P->shape)->vertices();
-      else verts.assign(static_cast<const Triangle*>(P->shape)->v.begin(), static_cast<const Triangle*>(P->shape)->v.end());
+      // The polytope's vertices in place (this runs in the pair loop: no copy).
+      const Vec3* vb = nullptr;
+      size_t nv = 0;
+      if (P->kind == ShapeKind::Polyhedron) {
+        const auto& V = static_cast<const ConvexPolyhedron*>(P->shape)->vertices();
+        vb = V.data(), nv = V.size();
+      } else {
+        vb = static_cast<const Triangle*>(P->shape)->v.data(), nv = 3;
+      }
+      const Vec3* ve = vb + nv;
       double top = -1e300;
-      for (const auto& v : verts) top = std::max(top, d_B.dot(v));
+      for (const Vec3* v = vb; v != ve; ++v) top = std::max(top, d_B.dot(*v));
       std::vector<Vec3> tied;
       const double tie = 1e-7 * P->boundingRadius();
-      for (const auto& v : verts)
-        if (top - d_B.dot(v) <= tie) tied.push_back(v);
+      for (const Vec3* v = vb; v != ve; ++v)
+        if (top - d_B.dot(*v) <= tie) tied.push_back(*v);
       if (tied.size() != 2) continue;
       const Vec3 e = (P->R * (tied[0] - tied[1])).normalized();
       const Vec3 u = (n - n.dot(e) * e).normalized(), b = e.cross(u);
@@ -137,6 +144,16 @@ void faceNormals(const ConvexBody& X, double sign, std::vector<Vec3>& out) {
     out.push_back(n), out.push_back(-n);
   }
 }
+
+// The cheap directions every curved query tries first, in this order: the centre line, prev_dir
+// (if non-zero), A's face normals, B's (negated). Appended to out.
+void candidateDirections(const ConvexBody& A, const ConvexBody& B, const Vec3& prev_dir, std::vector<Vec3>& out) {
+  const Vec3 centre = B.p - A.p;
+  if (centre.norm() > 0) out.push_back(centre.normalized());
+  if (prev_dir.squaredNorm() > 0) out.push_back(prev_dir.normalized());
+  faceNormals(A, 1.0, out);
+  faceNormals(B, -1.0, out);
+}
 }  // namespace
 
 OverlapMinimum minimumProjectedOverlap(const ConvexBody& A, const ConvexBody& B) {
@@ -150,12 +167,9 @@ OverlapMinimum minimumProjectedOverlap(const ConvexBody& A, const ConvexBody& B)
   // its minimum exactly there, on a kink of the overlap function that sampling never hits), and
   // a Fibonacci sphere (near-uniform, no clustering at the poles). Any negative overlap is a
   // separating direction: the pair does not touch.
-  const Vec3 centre = B.p - A.p;
-  if (centre.norm() > 0 && consider(centre.normalized())) return {cand.back().first, cand.back().second};
-  std::vector<Vec3> faces;
-  faceNormals(A, 1.0, faces);
-  faceNormals(B, -1.0, faces);
-  for (const auto& n : faces)
+  std::vector<Vec3> first;
+  candidateDirections(A, B, Vec3::Zero(), first);
+  for (const auto& n : first)
     if (consider(n)) return {cand.back().first, cand.back().second};
   const int kDirs = 600;
   const double golden = M_PI * (3 - std::sqrt(5.0));
@@ -192,11 +206,7 @@ OverlapMinimum minimumProjectedOverlap(const ConvexBody& A, const ConvexBody& B)
 
 bool findSeparatingDirection(const ConvexBody& A, const ConvexBody& B, const Vec3& prev_dir, Vec3& n) {
   std::vector<Vec3> cand;
-  const Vec3 centre = B.p - A.p;
-  if (centre.norm() > 0) cand.push_back(centre.normalized());
-  if (prev_dir.squaredNorm() > 0) cand.push_back(prev_dir.normalized());
-  faceNormals(A, 1.0, cand);
-  faceNormals(B, -1.0, cand);
+  candidateDirections(A, B, prev_dir, cand);
   for (const auto& m : cand)
     if (projectedOverlap(A, B, m) < 0) {
       n = m;
@@ -207,11 +217,7 @@ bool findSeparatingDirection(const ConvexBody& A, const ConvexBody& B, const Vec
 
 bool refineCurvedContact(const ConvexBody& A, const ConvexBody& B, const Vec3& prev_dir, Contact& c) {
   std::vector<Vec3> cand{c.normal};
-  const Vec3 centre = B.p - A.p;
-  if (centre.norm() > 0) cand.push_back(centre.normalized());
-  if (prev_dir.squaredNorm() > 0) cand.push_back(prev_dir.normalized());
-  faceNormals(A, 1.0, cand);
-  faceNormals(B, -1.0, cand);
+  candidateDirections(A, B, prev_dir, cand);
   // The two best starts, then descent from each.
   double f1 = 1e300, f2 = 1e300;
   Vec3 n1 = c.normal, n2 = c.normal;

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "integrate/world.hpp"
+#include "shapes/util/files.hpp"
 
 namespace interlock::bed {
 
@@ -38,8 +39,5 @@ std::string sealBedPayload(const std::string& payload);
 /// `fix` ends each error: what the user should do about a damaged file of this kind.
 LoadedBed unpackBed(const std::string& bytes, const std::string& source, int threads,
                     const std::string& fix);
-
-/// Atomic file write: temp file in the same folder, then rename. Throws on failure.
-void writeFileAtomic(const std::string& path, const std::string& bytes);
 
 }  // namespace interlock::bed

@@ -7,6 +7,7 @@
 
 #include "bed/bedfile.hpp"
 #include "bed/measure.hpp"
+#include "shapes/util/files.hpp"
 
 namespace interlock::bed {
 
@@ -56,7 +57,7 @@ void writePng(const std::string& path, const Image& img) {
   chunk(png, "IHDR", ihdr);
   chunk(png, "IDAT", z);
   chunk(png, "IEND", "");
-  writeFileAtomic(path, png);
+  util::writeFileAtomic(path, png);
 }
 
 std::array<unsigned char, 3> colourMap(double t) {
@@ -250,7 +251,7 @@ std::vector<std::string> writeVtk(const std::string& prefix, const World& w) {
       sp << q.w() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z() << '\n';
     }
     files.push_back(prefix + "_spheres.vtk");
-    writeFileAtomic(files.back(), sp.str());
+    util::writeFileAtomic(files.back(), sp.str());
   }
   if (!polys.empty()) {
     header(ph, "interlock grains (convex polyhedra)");
@@ -271,7 +272,7 @@ std::vector<std::string> writeVtk(const std::string& prefix, const World& w) {
     ph << "SCALARS contact_force double 1\nLOOKUP_TABLE default\n";
     for (int id : poly_id) ph << force[id] << '\n';
     files.push_back(prefix + "_polyhedra.vtk");
-    writeFileAtomic(files.back(), ph.str());
+    util::writeFileAtomic(files.back(), ph.str());
   }
   if (w.numMeshes() > 0) {
     header(wl, "interlock mesh walls");
@@ -288,7 +289,7 @@ std::vector<std::string> writeVtk(const std::string& prefix, const World& w) {
     wl << "POLYGONS " << mt.size() << ' ' << 4 * mt.size() << '\n';
     for (const auto& t : mt) wl << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
     files.push_back(prefix + "_walls.vtk");
-    writeFileAtomic(files.back(), wl.str());
+    util::writeFileAtomic(files.back(), wl.str());
   }
   return files;
 }

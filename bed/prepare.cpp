@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "bed/prepare.hpp"
 
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,18 +11,15 @@
 
 #include "bed/bedfile.hpp"
 #include "bed/measure.hpp"
-#include "shapes/binio.hpp"
-#include "shapes/rng.hpp"
+#include "shapes/util/binio.hpp"
+#include "shapes/util/clock.hpp"
+#include "shapes/util/files.hpp"
+#include "shapes/util/resources.hpp"
+#include "shapes/util/rng.hpp"
 
 namespace interlock::bed {
 
 const char* grainKindName(GrainKind k) { return shapeKindName(k); }
-
-double peakRssMb() {
-  rusage ru{};
-  getrusage(RUSAGE_SELF, &ru);
-  return ru.ru_maxrss / 1024.0;
-}
 
 std::vector<double> SizeDistribution::classDiameters() const {
   if (kind == "mono") return {d_m};
@@ -342,7 +337,7 @@ std::unique_ptr<World> unpackLayers(const std::string& path, const LayerCheckpoi
 std::unique_ptr<World> prepareBed(const BedSpec& spec, BedReport& rep, const Progress& prog,
                                   const LayerCheckpoints& ck) {
   spec.validate("bed '" + spec.name + "'");
-  const auto t0 = std::chrono::steady_clock::now();
+  const util::Stopwatch t0;
   const double d = spec.grain.size.d_m;
   const int per_layer = spec.grainsPerLayer();
   const double sample = d / 8;
@@ -473,7 +468,7 @@ std::unique_ptr<World> prepareBed(const BedSpec& spec, BedReport& rep, const Pro
     // A checkpoint only between layers: a killed run loses at most the layer in progress. The
     // world is saved as it is now, so the next layer starts from the same bits whether or not
     // the run was stopped here.
-    if (!ck.path.empty() && k + 1 < spec.layers) writeFileAtomic(ck.path, packLayers(*w, ck, k + 1, level, rep));
+    if (!ck.path.empty() && k + 1 < spec.layers) util::writeFileAtomic(ck.path, packLayers(*w, ck, k + 1, level, rep));
   }
   // The run friction for every grain (materials 1..layers); the walls keep theirs.
   for (int m = 1; m < w->numMaterials(); ++m) {
@@ -484,8 +479,8 @@ std::unique_ptr<World> prepareBed(const BedSpec& spec, BedReport& rep, const Pro
   measureBed(*w, spec, rep);
   rep.simulated_s = w->time();
   rep.steps = w->stepCount();
-  rep.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  rep.peak_rss_mb = peakRssMb();
+  rep.wall_s = t0.seconds();
+  rep.peak_rss_mb = util::peakRssMb();
   return w;
 }
 

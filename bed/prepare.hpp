@@ -139,6 +139,4 @@ double interiorSurface(const HeightMap& H, const BedSpec& spec);
 /// Whole-bed measurements (packing, surface, coordination) into report.
 void measureBed(const World& w, const BedSpec& spec, BedReport& report);
 
-double peakRssMb();
-
 }  // namespace interlock::bed

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "shapes/rng.hpp"
+#include "shapes/util/rng.hpp"
 
 namespace interlock::scenes {
 

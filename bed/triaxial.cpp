@@ -10,7 +10,8 @@
 #include <stdexcept>
 
 #include "bed/measure.hpp"
-#include "shapes/rng.hpp"
+#include "shapes/util/clock.hpp"
+#include "shapes/util/rng.hpp"
 
 namespace interlock::bed {
 
@@ -22,10 +23,6 @@ Vec3 inwardNormal(int k) {
   Vec3 n = Vec3::Zero();
   n[axis] = (k % 2 == 0) ? 1.0 : -1.0;
   return n;
-}
-
-double seconds(std::chrono::steady_clock::time_point a) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
 }
 
 laws::Material soilMaterial(const TriaxialSpec& s, double friction) {
@@ -219,7 +216,7 @@ void summariseTriaxial(TriaxialResult& r, double max_strain) {
 
 TriaxialResult runTriaxial(const TriaxialSpec& spec, const Progress& prog) {
   spec.validate("triaxial '" + spec.name + "'");
-  const auto t_start = std::chrono::steady_clock::now();
+  const util::Stopwatch t_start;
   auto say = [&](const std::string& s) {
     if (prog.line) prog.line(s);
   };
@@ -294,7 +291,7 @@ TriaxialResult runTriaxial(const TriaxialSpec& spec, const Progress& prog) {
   const double dt = g->dt();
   R.dt_s = dt;
   w.reset();
-  R.prep_wall_s = seconds(t_start);
+  R.prep_wall_s = t_start.seconds();
   TriaxialCell cell(*g, Vec3::Zero(), Vec3(side, side, top), 0);
 
   // Wall speed limits. Isotropic: a compression at 5x the shearing strain rate (quasi-static
@@ -310,7 +307,7 @@ TriaxialResult runTriaxial(const TriaxialSpec& spec, const Progress& prog) {
 
   // (b) Isotropic compression: all six walls servo-driven to sigma3 until every principal stress,
   // averaged over a check interval, is within the tolerance for three intervals in a row.
-  const auto t_iso = std::chrono::steady_clock::now();
+  const util::Stopwatch t_iso;
   const long check = std::max(100L, static_cast<long>(std::lround(1e-3 / dt)));  // >= 1 ms: a wave crossing
   auto isotropic = [&](const char* label) {
     const long max_steps = static_cast<long>(spec.max_iso_time_s / dt);
@@ -347,7 +344,7 @@ TriaxialResult runTriaxial(const TriaxialSpec& spec, const Progress& prog) {
   }
   R.iso_reached = isotropic("test friction");
   R.iso_stress_error = ((cell.stress().array() - p3).abs() / p3).maxCoeff();
-  R.iso_wall_s = seconds(t_iso);
+  R.iso_wall_s = t_iso.seconds();
 
   solid = 0;
   for (int i = 0; i < static_cast<int>(g->state().size()); ++i) solid += grainVolume(*g, i);
@@ -358,7 +355,7 @@ TriaxialResult runTriaxial(const TriaxialSpec& spec, const Progress& prog) {
   R.initial_coordination = meanCoordination(*g);
 
   // (c) Shearing: floor and lid each at rate H0 / 2 towards the middle; lateral walls at sigma3.
-  const auto t_shear = std::chrono::steady_clock::now();
+  const util::Stopwatch t_shear;
   const double v_axial = 0.5 * rate * H0;
   cell.setInwardSpeed(TriaxialCell::Z0, v_axial);
   cell.setInwardSpeed(TriaxialCell::Z1, v_axial);
@@ -394,7 +391,7 @@ TriaxialResult runTriaxial(const TriaxialSpec& spec, const Progress& prog) {
       nacc = 0;
       next += spec.output_strain;
       if (e1 >= next_report * spec.max_strain - 1e-12) {
-        const double el = seconds(t_shear);
+        const double el = t_shear.seconds();
         std::ostringstream os;
         os << "  shear " << R.shape << ": e1 " << e1 * 100 << " %, ev " << S.volumetric_strain * 100 << " %, s1/s3 "
            << S.stress_ratio << ", phi " << S.phi_deg << " deg, s3 " << S.sigma3_Pa / 1e3 << " kPa ["
@@ -406,10 +403,10 @@ TriaxialResult runTriaxial(const TriaxialSpec& spec, const Progress& prog) {
     }
   }
   for (int wl = 0; wl < 6; ++wl) cell.setInwardSpeed(wl, 0);
-  R.shear_wall_s = seconds(t_shear);
+  R.shear_wall_s = t_shear.seconds();
   R.steps = steps;
   R.simulated_s = steps * dt;
-  R.wall_s = seconds(t_start);
+  R.wall_s = t_start.seconds();
   summariseTriaxial(R, spec.max_strain);
   return R;
 }

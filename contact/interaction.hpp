@@ -29,7 +29,7 @@
 #include "contact/interaction/rolling_epsd.hpp"
 #include "contact/interaction/tangential_coulomb.hpp"
 #include "contact/narrowphase.hpp"
-#include "shapes/binio.hpp"
+#include "shapes/util/binio.hpp"
 
 namespace interlock {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "contact/convex_body.hpp"
-#include "shapes/rng.hpp"
+#include "shapes/util/rng.hpp"
 
 namespace interlock::scenes {
 

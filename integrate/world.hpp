@@ -15,7 +15,7 @@
 #include "contact/laws.hpp"
 #include "contact/mesh.hpp"
 #include "integrate/state.hpp"
-#include "shapes/binio.hpp"
+#include "shapes/util/binio.hpp"
 
 namespace interlock {
 

@@ -15,7 +15,7 @@
 #include <sstream>
 
 #include "shapes/hull2d.hpp"
-#include "shapes/rng.hpp"
+#include "shapes/util/rng.hpp"
 #include "shapes/stl.hpp"
 
 namespace interlock {

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "shapes/binio.hpp"
+#include "shapes/util/binio.hpp"
 #include "shapes/types.hpp"
 
 namespace interlock {

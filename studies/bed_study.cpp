@@ -13,6 +13,8 @@
 #include "bed/bedfile.hpp"
 #include "bed/measure.hpp"
 #include "bed/picture.hpp"
+#include "shapes/util/clock.hpp"
+#include "shapes/util/files.hpp"
 
 #ifndef INTERLOCK_SOURCE_DIR
 #define INTERLOCK_SOURCE_DIR "."
@@ -97,15 +99,8 @@ std::string fmt(const char* f, double v) {
   return b;
 }
 
-void writeText(const std::string& path, const std::string& s) { bed::writeFileAtomic(path, s); }
 
 }  // namespace
-
-std::string timeText(double s) {
-  if (s < 120) return fmt("%.0f s", s);
-  if (s < 7200) return fmt("%.1f min", s / 60);
-  return fmt("%.1f h", s / 3600);
-}
 
 std::string bedSpecJson(const bed::BedSpec& s) { return specToJson(s).dump(2); }
 std::string bedReportJson(const bed::BedSpec& s, const bed::BedReport& r) {
@@ -113,20 +108,20 @@ std::string bedReportJson(const bed::BedSpec& s, const bed::BedReport& r) {
 }
 
 bed::Progress stderrProgress(int layers) {
-  auto t0 = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+  const util::Stopwatch clock;
   auto done = std::make_shared<int>(0);
   bed::Progress p;
-  p.line = [t0, done, layers](const std::string& s) {
-    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - *t0).count();
+  p.line = [clock, done, layers](const std::string& s) {
+    const double el = clock.seconds();
     std::string eta;
     if (s.rfind("layer ", 0) == 0 && s.find(": packing ") != std::string::npos) {
       ++*done;
       // Layer k costs about k times the first (all grains below settle with it): sum_{k>d} k / sum_{k<=d} k.
       double a = 0, b = 0;
       for (int k = 1; k <= layers; ++k) (k <= *done ? a : b) += k;
-      eta = ", about " + timeText(el * b / a) + " left";
+      eta = ", about " + util::timeText(el * b / a) + " left";
     }
-    std::cerr << "[" << timeText(el) << eta << "] " << s << std::endl;
+    std::cerr << "[" << util::timeText(el) << eta << "] " << s << std::endl;
   };
   return p;
 }
@@ -151,7 +146,7 @@ int runBed(const bed::BedSpec& spec, const std::string& out, bool resume) {
   const std::string meta = bedReportJson(spec, rep);
   bed::writeBedFile(out + "/bed.ilbed", *w, meta);
   std::filesystem::remove(ck.path);
-  writeText(out + "/bed.json", meta + "\n");
+  util::writeFileAtomic(out + "/bed.json", meta + "\n");
   const double d = spec.grain.size.d_m;
   // Packing profile with depth (interior, one grain size from the walls) and the height map.
   {
@@ -161,7 +156,7 @@ int runBed(const bed::BedSpec& spec, const std::string& out, bool resume) {
     os << "z_lo_m,z_hi_m,packing\n";
     for (const auto& b : bed::packingProfile(*w, reg, bins, d / 8))
       os << b.z_lo_m << "," << b.z_hi_m << "," << b.packing << "\n";
-    writeText(out + "/profile.csv", os.str());
+    util::writeFileAtomic(out + "/profile.csv", os.str());
     const auto H = bed::bedHeightMap(*w, spec);
     const int nx = H.nx, ny = H.ny;
     std::ostringstream hs;
@@ -169,7 +164,7 @@ int runBed(const bed::BedSpec& spec, const std::string& out, bool resume) {
     for (int iy = 0; iy < ny; ++iy)
       for (int ix = 0; ix < nx; ++ix)
         hs << (ix + 0.5) * spec.length_m / nx << "," << (iy + 0.5) * spec.width_m / ny << "," << H.z[iy * nx + ix] << "\n";
-    writeText(out + "/heightmap.csv", hs.str());
+    util::writeFileAtomic(out + "/heightmap.csv", hs.str());
   }
   const double zt = rep.surface_mean_m + 2 * d;
   bed::writeSection(out + "/section_packing.png", *w, 0.5 * spec.width_m, 0, spec.length_m, 0, zt,
@@ -206,7 +201,7 @@ int runFig3(const bed::BedSpec& base, const std::vector<bed::GrainKind>& shapes,
     s.layers = 1;
     s.depth_m = base.depth_m / base.layers;
     s.closed_loop = false;
-    const auto t0 = std::chrono::steady_clock::now();
+    const util::Stopwatch t0;
     auto w = bed::makeBedBox(s);
     const int mat = w->addMaterial(w->material(0));
     {
@@ -220,7 +215,7 @@ int runFig3(const bed::BedSpec& base, const std::vector<bed::GrainKind>& shapes,
     w->save(snap);
     const double d = s.grain.size.d_m;
     for (double mu : frictions) {
-      const auto t1 = std::chrono::steady_clock::now();
+      const util::Stopwatch t1;
       binio::Reader r(snap.bytes().data(), snap.bytes().size(), "snapshot");
       auto t = World::load(r, s.threads);
       laws::Material m = t->material(mat);
@@ -230,14 +225,14 @@ int runFig3(const bed::BedSpec& base, const std::vector<bed::GrainKind>& shapes,
       const double surface = bed::interiorSurface(bed::bedHeightMap(*t, s), s);
       const bed::Box3 win{Vec3(d, d, 0.5 * d), Vec3(s.length_m - d, s.width_m - d, surface - d)};
       const double phi = bed::packingBySampling(*t, win, d / 8);
-      const double ws = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+      const double ws = t1.seconds();
       csv << bed::grainKindName(k) << "," << mu << "," << phi << "," << ws << "\n";
       std::cerr << bed::grainKindName(k) << ": friction " << mu << " -> packing " << phi << " (" << ws << " s)\n";
     }
     std::cerr << bed::grainKindName(k) << " done in "
-              << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s\n";
+              << t0.seconds() << " s\n";
   }
-  writeText(out + "/fig3.csv", csv.str());
+  util::writeFileAtomic(out + "/fig3.csv", csv.str());
   runPlot("plot_lines.py", {out + "/fig3.csv", out + "/fig3.png", "--x", "friction", "--y", "packing", "--group",
                             "shape", "--xlabel", "interparticle friction while settling", "--ylabel",
                             "packing density (solid fraction)", "--title", "packing vs settling friction (cf. Johnson et al. 2015 Fig. 3)"});
@@ -278,9 +273,9 @@ int runMatched(const bed::BedSpec& base, const std::vector<bed::GrainKind>& shap
     hmax = std::max(hmax, r.surface_mean_m);
   md << "\nResiduals across shapes: packing spread " << fmt("%.4f", pmax - pmin) << ", surface height spread "
      << fmt("%.2f", (hmax - hmin) * 1e3) << " mm.\n";
-  writeText(out + "/matched.csv", csv.str());
-  writeText(out + "/matched.json", json{{"beds", rows}, {"packing_spread", pmax - pmin}, {"surface_spread_m", hmax - hmin}}.dump(2) + "\n");
-  writeText(out + "/matched.md", md.str());
+  util::writeFileAtomic(out + "/matched.csv", csv.str());
+  util::writeFileAtomic(out + "/matched.json", json{{"beds", rows}, {"packing_spread", pmax - pmin}, {"surface_spread_m", hmax - hmin}}.dump(2) + "\n");
+  util::writeFileAtomic(out + "/matched.md", md.str());
   std::cout << md.str();
   bool ok = true;
   for (const auto& r : reps) ok = ok && r.reached;

@@ -13,9 +13,6 @@ namespace interlock::studies {
 std::string bedSpecJson(const bed::BedSpec& s);
 std::string bedReportJson(const bed::BedSpec& s, const bed::BedReport& r);
 
-/// "42 s", "3.5 min", "2.1 h": durations in progress lines.
-std::string timeText(double seconds);
-
 /// Progress printer with elapsed time and an estimate of the time left, on stderr.
 bed::Progress stderrProgress(int layers);
 

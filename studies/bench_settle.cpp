@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "studies/bench_settle.hpp"
 
-#include <sys/resource.h>
-
 #include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+
+#include "shapes/util/resources.hpp"
 
 namespace interlock::studies {
 
@@ -47,9 +47,7 @@ SettleBenchResult runSettleBench(const scenes::SettleBoxParams& p, int steps) {
   r.particle_steps_per_s = n * steps / r.wall_s;
   r.dense_particle_steps_per_s = dense > 0 ? n * dense / std::chrono::duration<double>(t3 - t2).count() : 0;
   r.contacts_per_particle = w->contactsPerParticle();
-  rusage ru{};
-  getrusage(RUSAGE_SELF, &ru);
-  r.peak_rss_mb = ru.ru_maxrss / 1024.0;
+  r.peak_rss_mb = util::peakRssMb();
   r.particles = static_cast<int>(n);
   r.steps = steps;
   r.threads = p.world.threads;

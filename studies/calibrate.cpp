@@ -15,6 +15,8 @@
 
 #include "bed/bedfile.hpp"
 #include "bed/presets.hpp"
+#include "shapes/util/clock.hpp"
+#include "shapes/util/files.hpp"
 #include "studies/bed_study.hpp"
 #include "studies/table.hpp"
 
@@ -101,7 +103,7 @@ int runCalibration(CalibrationConfig c, int jobs_override, int threads_override)
   int threads = c.threads;
   if (threads == 0 && farm->workers() > 1 && farm->describe().find("MPI") == std::string::npos)
     threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / farm->workers());
-  const auto t0 = std::chrono::steady_clock::now();
+  const util::Stopwatch t0;
   // Stage 1: the grid at the fit slips.
   SweepPlan plan;
   plan.source = c.source;
@@ -159,7 +161,7 @@ int runCalibration(CalibrationConfig c, int jobs_override, int threads_override)
     R.prediction = misfitOf(pred_res, meas, held);
   }
   if (!farm->root()) return 0;
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall = t0.seconds();
   // Outputs.
   std::ostringstream csv;
   csv.precision(10);
@@ -176,10 +178,10 @@ int runCalibration(CalibrationConfig c, int jobs_override, int threads_override)
                          {"rmse_dp_N", g.fit.rmse_dp_N}, {"rmse_sinkage_m", g.fit.rmse_sinkage_m},
                          {"complete", g.complete}});
   }
-  bed::writeFileAtomic(c.out_dir + "/calibration.csv", csv.str());
+  util::writeFileAtomic(c.out_dir + "/calibration.csv", csv.str());
   std::ostringstream md;
   md << "# Calibration\n\n`" << c.source << "` against `" << c.measured_path << "` (source: " << meas.meta.at("source")
-     << "), on " << farm->describe() << ", " << timeText(wall) << ".\n\nGrid: packing "
+     << "), on " << farm->describe() << ", " << util::timeText(wall) << ".\n\nGrid: packing "
      << c.packings.front() << "…" << c.packings.back() << " (" << c.packings.size() << ") x friction "
      << c.frictions.front() << "…" << c.frictions.back() << " (" << c.frictions.size() << "), fitted at slips";
   for (double s : c.fit_slips) md << " " << s;
@@ -310,8 +312,8 @@ int runCalibration(CalibrationConfig c, int jobs_override, int threads_override)
                              {"note", "from the measured cost per grain-step; dt scales with grain size; an upper estimate"}};
   }
   md << "\nchi2 sums squared DP and sinkage residuals over (measured spread² + simulation SE²) at the fit slips.\n";
-  bed::writeFileAtomic(c.out_dir + "/calibration.json", J.dump(1) + "\n");
-  bed::writeFileAtomic(c.out_dir + "/calibration.md", md.str());
+  util::writeFileAtomic(c.out_dir + "/calibration.json", J.dump(1) + "\n");
+  util::writeFileAtomic(c.out_dir + "/calibration.md", md.str());
   std::cout << md.str();
   return std::all_of(R.grid.begin(), R.grid.end(), [](const GridPoint& g) { return g.complete; }) ? 0 : 6;
 }

@@ -17,6 +17,8 @@
 
 #include "bed/bedfile.hpp"
 #include "bed/triaxial.hpp"
+#include "shapes/util/clock.hpp"
+#include "shapes/util/files.hpp"
 #include "studies/bed_study.hpp"
 #include "studies/triaxial_study.hpp"
 
@@ -1069,7 +1071,7 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
   if (jobs_override > 0) c.jobs = jobs_override;
   if (threads_override > 0) c.threads = threads_override;
   if (c.candidate_replicates <= 0) c.candidate_replicates = c.replicates;  // like with like
-  const auto t0 = std::chrono::steady_clock::now();
+  const util::Stopwatch t0;
   const MeasuredData meas = readMeasured(c.measured_path);
   const WheelRunConfig base_cfg = loadWheelConfig(c.baseline_path);
   BaseConfig B;
@@ -1207,7 +1209,7 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
   // Every run that was asked for finished (candidates not run on purpose are not missing).
   const bool all_done = std::all_of(res.begin(), res.begin() + (run_cands ? res.size() : base_vars.size()),
                                     [](const VariantResult& v) { return v.complete; });
-  const double runs_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double runs_wall = t0.seconds();
 
   const Prediction& base = BR.base;
   const double v_dp = BR.v_dp, v_sk = BR.v_sk;
@@ -1320,10 +1322,10 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
         notes.push_back("triaxial test of " + label + " failed: " + e.what());
       }
     };
-    const auto tt = std::chrono::steady_clock::now();
+    const util::Stopwatch tt;
     runOne(base_cfg, "baseline");
     if (cause >= 0) runOne(plan.variants[cands[cause].variants[scores[cause].best_level]].cfg, cands[cause].name);
-    tri_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - tt).count();
+    tri_wall = tt.seconds();
     for (std::size_t k = 0; k < tri.size(); ++k) {
       const auto& r = tri[k];
       char t[512];
@@ -1448,10 +1450,10 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
   int fresh = 0, ncase = 0;
   for (const auto& v : res)
     for (const auto& k : v.cases) case_wall += k.wall_s, ++ncase, fresh += k.reused ? 0 : 1;
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall = t0.seconds();
   J["cost"] = {{"wall_s", wall}, {"runs_wall_s", runs_wall}, {"triaxial_wall_s", tri_wall}, {"cases", ncase},
                {"cases_run_now", fresh}, {"case_wall_s_sum", case_wall}, {"farm", farm->describe()}};
-  bed::writeFileAtomic(c.out_dir + "/diagnosis.json", J.dump(1) + "\n");
+  util::writeFileAtomic(c.out_dir + "/diagnosis.json", J.dump(1) + "\n");
 
   // Triaxial curves for the plot (the label in the shape column).
   bool tri_plot = false;
@@ -1464,7 +1466,7 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
       for (const auto& q : tri[k].curve)
         tc << tri_label[k] << "," << q.axial_strain << "," << q.volumetric_strain << "," << q.stress_ratio << ","
            << q.phi_deg << "\n";
-    bed::writeFileAtomic(c.out_dir + "/triaxial.csv", tc.str());
+    util::writeFileAtomic(c.out_dir + "/triaxial.csv", tc.str());
     tri_plot = runPlot("plot_triaxial.py", {c.out_dir + "/triaxial.csv", c.out_dir + "/triaxial.png", "--title",
                                             "triaxial: baseline material" + std::string(tri.size() > 1 ? " and the cause's" : "")});
   }
@@ -1475,8 +1477,8 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
   char line[1024];
   md << "# Diagnosis\n\nMeasured: `" << c.measured_path << "` (" << meas.meta.at("source") << "; soil: " << meas.meta.at("soil")
      << "). Baseline: `" << c.baseline_path << "`" << (c.plan_path.empty() ? "" : ", plan `" + c.plan_path + "`")
-     << ". " << timeText(wall) << " in all (" << fresh << " of " << ncase << " cases run now, " << timeText(case_wall)
-     << " of case time, triaxial " << timeText(tri_wall) << ") on " << farm->describe() << ".\n\n";
+     << ". " << util::timeText(wall) << " in all (" << fresh << " of " << ncase << " cases run now, " << util::timeText(case_wall)
+     << " of case time, triaxial " << util::timeText(tri_wall) << ") on " << farm->describe() << ".\n\n";
   md << "**" << verdict << "**";
   if (cause >= 0) {
     const auto& S = scores[cause];
@@ -1558,7 +1560,7 @@ int runDiagnose(DiagnoseConfig c, int jobs_override, int threads_override) {
         "variances; a cause must beat the best-of-k gain that candidates with no effect reach (95 %). ± values are "
         "parametric-bootstrap standard deviations (2000 draws, seed " + std::to_string(c.seed) + "). Runs: `"
      << plan.out_dir << "` (kept; a rerun reuses finished cases).\n";
-  bed::writeFileAtomic(c.out_dir + "/diagnosis.md", md.str());
+  util::writeFileAtomic(c.out_dir + "/diagnosis.md", md.str());
   std::cout << md.str();
   return all_done ? 0 : 6;
 }

@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "shapes/util/clock.hpp"
 #include "studies/bed_study.hpp"
 
 #ifdef INTERLOCK_HAVE_MPI
@@ -25,12 +26,11 @@ namespace interlock::studies {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
 
-void progressLine(const std::string& what, int done, int n, Clock::time_point t0) {
-  const double el = std::chrono::duration<double>(Clock::now() - t0).count();
-  std::fprintf(stderr, "[%s] %d of %d done in %s, about %s left\n", what.c_str(), done, n, timeText(el).c_str(),
-               timeText(done > 0 ? el * (n - done) / done : 0).c_str());
+void progressLine(const std::string& what, int done, int n, const util::Stopwatch& t0) {
+  const double el = t0.seconds();
+  std::fprintf(stderr, "[%s] %d of %d done in %s, about %s left\n", what.c_str(), done, n, util::timeText(el).c_str(),
+               util::timeText(done > 0 ? el * (n - done) / done : 0).c_str());
 }
 
 /// Runs a task, turning an escaped exception into a failure (the task should report its own).
@@ -52,7 +52,7 @@ class LocalFarm final : public Farm {
     return jobs_ == 1 ? "1 job (in this process)" : std::to_string(jobs_) + " jobs (processes) on this machine";
   }
   int run(int n, const std::function<bool(int)>& task, const std::string& what) override {
-    const auto t0 = Clock::now();
+    const util::Stopwatch t0;
     if (n <= 0) return 0;
     if (jobs_ == 1) {
       int failed = 0;
@@ -131,7 +131,7 @@ class MpiFarm final : public Farm {
   int workers() const override { return size_; }
   std::string describe() const override { return "MPI, " + std::to_string(size_) + " ranks (this is rank " + std::to_string(rank_) + ")"; }
   int run(int n, const std::function<bool(int)>& task, const std::string& what) override {
-    const auto t0 = Clock::now();
+    const util::Stopwatch t0;
     int* base = nullptr;
     MPI_Win win;
     // Counters on rank 0: next task, tasks done.

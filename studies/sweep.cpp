@@ -19,7 +19,9 @@
 #include <csignal>
 
 #include "bed/bedfile.hpp"
-#include "shapes/binio.hpp"
+#include "shapes/util/binio.hpp"
+#include "shapes/util/clock.hpp"
+#include "shapes/util/files.hpp"
 #include "studies/bed_study.hpp"
 #include "studies/config/yaml_check.hpp"
 #include "studies/json_file.hpp"
@@ -328,7 +330,7 @@ std::vector<VariantResult> runPlan(const SweepPlan& plan, Farm& farm) {
                           "); give the variant a new name or another output dir, or move that folder away to rerun it");
     } else if (!plan.report_only && farm.root()) {
       fs::create_directories(v.cfg.out_dir);
-      bed::writeFileAtomic(vf, v.config_yaml);
+      util::writeFileAtomic(vf, v.config_yaml);
     }
   }
   const int n = static_cast<int>(cases.size()), nb = static_cast<int>(beds.size());
@@ -342,7 +344,7 @@ std::vector<VariantResult> runPlan(const SweepPlan& plan, Farm& farm) {
   auto bedTask = [&](int i) {
     const std::string dir = beds[i]->bed_dir, state = dir + "/state";
     fs::create_directories(dir);
-    bed::writeFileAtomic(state, std::string("preparing ") + host + " " + std::to_string(getpid()) + "\n");
+    util::writeFileAtomic(state, std::string("preparing ") + host + " " + std::to_string(getpid()) + "\n");
     WheelRunConfig c = beds[i]->cfg;
     c.bed_file.clear();
     c.out_dir = dir;
@@ -350,10 +352,10 @@ std::vector<VariantResult> runPlan(const SweepPlan& plan, Farm& farm) {
       ensureBed(c, true);  // like its cases, a sweep's bed continues from its layer checkpoint
     } catch (const std::exception& e) {
       std::cerr << "[bed " << dir << "] failed: " << e.what() << "\n";
-      bed::writeFileAtomic(state, std::string("failed: ") + e.what() + "\n");
+      util::writeFileAtomic(state, std::string("failed: ") + e.what() + "\n");
       return false;
     }
-    bed::writeFileAtomic(state, "ready\n");
+    util::writeFileAtomic(state, "ready\n");
     return true;
   };
   // A state written before this run started is a killed or failed earlier run's: this run's bed
@@ -398,7 +400,7 @@ std::vector<VariantResult> runPlan(const SweepPlan& plan, Farm& farm) {
           fs::remove(k.dir + "/error.txt");
           std::fprintf(stderr, "%s DP %.2f +- %.2f N, sinkage %.2f mm, %s in %s\n", label, r.summary.dp_N,
                        r.summary.dp_se_N, 1e3 * r.summary.sinkage_m, r.summary.steady ? "steady" : "NOT steady",
-                       timeText(r.wall_s).c_str());
+                       util::timeText(r.wall_s).c_str());
         } catch (const std::exception& e) {
           std::cerr << label << " failed: " << e.what() << "\n";
           fs::create_directories(k.dir);
@@ -504,7 +506,7 @@ void writeSweepOutputs(const SweepPlan& plan, const std::vector<VariantResult>& 
   const bool plotted = !tables.empty() && runPlot("plot_sweep.py", args);
   char head[256];
   std::snprintf(head, sizeof head, "%d cases (%d finished earlier and kept), %s in all, %s of case time.\n\n", ncase,
-                nreused, timeText(wall_s).c_str(), timeText(case_wall).c_str());
+                nreused, util::timeText(wall_s).c_str(), util::timeText(case_wall).c_str());
   md << head;
   if (plotted) md << "![drawbar pull and sinkage versus slip](sweep.png)\n\n";
   // Variants side by side (shape comparison): one row per slip, DP and sinkage per variant.
@@ -560,11 +562,11 @@ void writeSweepOutputs(const SweepPlan& plan, const std::vector<VariantResult>& 
     md << "\nchi2 sums squared residuals over (measured spread² + simulation SE²) for DP and sinkage.\n";
   }
   if (!notes.str().empty()) md << "\n## Notes\n\n" << notes.str();
-  bed::writeFileAtomic(plan.out_dir + "/sweep.csv", csv.str());
-  bed::writeFileAtomic(plan.out_dir + "/sweep.json", J.dump(1) + "\n");
-  bed::writeFileAtomic(plan.out_dir + "/report.md", md.str());
+  util::writeFileAtomic(plan.out_dir + "/sweep.csv", csv.str());
+  util::writeFileAtomic(plan.out_dir + "/sweep.json", J.dump(1) + "\n");
+  util::writeFileAtomic(plan.out_dir + "/report.md", md.str());
   std::printf("sweep: %d cases in %s on %s; wrote %s/sweep.csv, sweep.json, %sreport.md\n", ncase,
-              timeText(wall_s).c_str(), farm_text.c_str(), plan.out_dir.c_str(), plotted ? "sweep.png, " : "");
+              util::timeText(wall_s).c_str(), farm_text.c_str(), plan.out_dir.c_str(), plotted ? "sweep.png, " : "");
 }
 
 int runSweep(SweepPlan plan, int jobs_override, int threads_override) {
@@ -578,13 +580,13 @@ int runSweep(SweepPlan plan, int jobs_override, int threads_override) {
   for (auto& v : plan.variants)
     if (threads > 0) v.cfg.threads = threads;
   planBeds(plan);
-  const auto t0 = std::chrono::steady_clock::now();
+  const util::Stopwatch t0;
   if (farm->root())
     std::cerr << "interlock sweep: " << plan.variants.size() << " variant(s) on " << farm->describe() << ", "
               << plan.variants.front().cfg.threads << " thread(s) per case; results in " << plan.out_dir << "\n";
   const auto res = runPlan(plan, *farm);
   if (!farm->root()) return 0;  // rank 0 writes the merged outputs
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall = t0.seconds();
   writeSweepOutputs(plan, res, wall, farm->describe());
   const bool ok = std::all_of(res.begin(), res.end(), [](const VariantResult& v) { return v.complete; });
   return ok ? 0 : 6;

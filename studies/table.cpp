@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "bed/bedfile.hpp"
+#include "shapes/util/files.hpp"
 #include "studies/config/soil_file.hpp"
 #include "studies/config/yaml_check.hpp"
 
@@ -24,12 +25,6 @@ namespace {
 std::string relativeTo(const std::string& config, const std::string& p) {
   const fs::path q(p);
   return q.is_absolute() ? p : (fs::path(config).parent_path() / q).string();
-}
-
-void atomicWrite(const std::string& path, const std::string& text) {
-  const fs::path p(path);
-  if (p.has_parent_path()) fs::create_directories(p.parent_path());
-  bed::writeFileAtomic(path, text);
 }
 }  // namespace
 
@@ -166,8 +161,8 @@ void writeTable(const TableConfig& c, const std::vector<TableRow>& rows) {
                          {"sinkage_se_m", r.sinkage_se_m}, {"torque_Nm", r.torque_Nm},
                          {"valid", r.valid}});
   }
-  atomicWrite(c.csv_path, csv.str());
-  atomicWrite(c.json_path, j.dump(1) + "\n");
+  util::writeFileAtomicMakingFolders(c.csv_path, csv.str());
+  util::writeFileAtomicMakingFolders(c.json_path, j.dump(1) + "\n");
 }
 
 }  // namespace interlock::studies

@@ -10,6 +10,8 @@
 #include <sstream>
 
 #include "bed/bedfile.hpp"
+#include "shapes/util/clock.hpp"
+#include "shapes/util/files.hpp"
 #include "studies/bed_study.hpp"
 
 namespace interlock::studies {
@@ -97,7 +99,7 @@ bed::TriaxialSpec presetTriaxial(const std::string& name) {
 
 int runTriaxialStudy(const bed::TriaxialSpec& base, const std::vector<bed::GrainKind>& shapes, const std::string& out) {
   std::filesystem::create_directories(out);
-  const auto t0 = std::chrono::steady_clock::now();
+  const util::Stopwatch t0;
   std::ostringstream csv, md, table;
   csv << "# interlock triaxial: curve samples are means over each output interval; strains from the start of "
          "shearing, compression positive\n"
@@ -112,8 +114,8 @@ int runTriaxialStudy(const bed::TriaxialSpec& base, const std::vector<bed::Grain
     s.name = base.name + "-" + bed::grainKindName(k);
     bed::Progress prog;
     prog.line = [t0](const std::string& line) {
-      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::cerr << "[" << timeText(el) << "] " << line << std::endl;
+      const double el = t0.seconds();
+      std::cerr << "[" << util::timeText(el) << "] " << line << std::endl;
     };
     const bed::TriaxialResult r = bed::runTriaxial(s, prog);
     all_reached = all_reached && r.iso_reached;
@@ -123,8 +125,8 @@ int runTriaxialStudy(const bed::TriaxialSpec& base, const std::vector<bed::Grain
           << c.coordination << "," << c.time_s << "\n";
     per.push_back(json{{"spec", specJson(s)}, {"result", resultJson(r)}});
     results.push_back(r);
-    bed::writeFileAtomic(out + "/curves.csv", csv.str());  // partial results survive a later failure
-    bed::writeFileAtomic(out + "/results.json", per.dump(2) + "\n");
+    util::writeFileAtomic(out + "/curves.csv", csv.str());  // partial results survive a later failure
+    util::writeFileAtomic(out + "/results.json", per.dump(2) + "\n");
   }
   const bool plotted = runPlot("plot_triaxial.py", {out + "/curves.csv", out + "/triaxial.png"});
 
@@ -160,7 +162,7 @@ int runTriaxialStudy(const bed::TriaxialSpec& base, const std::vector<bed::Grain
      << "- s3 max dev: largest deviation of the interval-mean lateral stress from sigma3 during shearing.\n"
      << "- No lab curve is plotted: the repository holds no digitised Fig. 7 data (plot_triaxial.py --lab "
         "takes one).\n";
-  bed::writeFileAtomic(out + "/report.md", md.str());
+  util::writeFileAtomic(out + "/report.md", md.str());
   std::cout << table.str();
   std::cout << "wrote " << out << "/curves.csv, results.json, report.md" << (plotted ? ", triaxial.png" : "") << "\n";
   return all_reached ? 0 : 5;

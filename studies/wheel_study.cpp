@@ -12,6 +12,9 @@
 
 #include "bed/bedfile.hpp"
 #include "bed/picture.hpp"
+#include "shapes/util/clock.hpp"
+#include "shapes/util/files.hpp"
+#include "shapes/util/resources.hpp"
 #include "studies/bed_study.hpp"
 #include "studies/json_file.hpp"
 #include "studies/table.hpp"
@@ -88,10 +91,10 @@ std::string ensureBed(const WheelRunConfig& c, bool resume) {
   const bed::LayerCheckpoints ck{c.out_dir + "/bed.ilck", want, resume};
   auto w = bed::prepareBed(s, rep, stderrProgress(s.layers), ck);
   bed::writeBedFile(path, *w, bedReportJson(s, rep));
-  bed::writeFileAtomic(c.out_dir + "/bed.json", bedReportJson(s, rep) + "\n");
+  util::writeFileAtomic(c.out_dir + "/bed.json", bedReportJson(s, rep) + "\n");
   fs::remove(ck.path);
   std::cerr << "interlock wheel: bed ready: " << rep.grains << " grains, packing " << rep.packing << " in "
-            << timeText(rep.wall_s) << "\n";
+            << util::timeText(rep.wall_s) << "\n";
   return path;
 }
 
@@ -140,7 +143,7 @@ CaseResult runWheelCase(const WheelRunConfig& c, const std::string& bed_path, do
   p.slip = slip;
   p.omega_rad_s = omega;
   const std::string ck = dir + "/checkpoint.ilck";
-  const auto t0 = std::chrono::steady_clock::now();
+  const util::Stopwatch t0;
   std::unique_ptr<wheel::Rig> rig;
   if (resume && fs::exists(ck)) {
     rig = wheel::Rig::resume(readFile(ck), ck, p, c.threads);
@@ -155,15 +158,14 @@ CaseResult runWheelCase(const WheelRunConfig& c, const std::string& bed_path, do
   const double dt = rig->world().dt();
   std::cerr << label << ": " << rig->world().state().size() << " grains, " << rig->world().timeStepReport() << "; "
             << rig->plannedTime() << " s to simulate (" << static_cast<long>(rig->plannedTime() / dt) << " steps)\n";
-  auto last_print = t0, last_ck = t0;
+  util::Stopwatch since_print, since_ck;
   int snap = 0;
   const double snap_every = c.vtk_snapshots > 0 ? rig->plannedTime() / c.vtk_snapshots : 1e300;
   const double tstart = rig->world().time() - rig->progress() * rig->plannedTime();
   snap = static_cast<int>((rig->world().time() - tstart) / snap_every);
   const double prog0 = rig->progress();
   while (rig->advance(100)) {
-    const auto now = std::chrono::steady_clock::now();
-    const double el = std::chrono::duration<double>(now - t0).count();
+    const double el = t0.seconds();
     if ((rig->world().time() - tstart) >= (snap + 1) * snap_every) {
       ++snap;
       char b[32];
@@ -171,20 +173,20 @@ CaseResult runWheelCase(const WheelRunConfig& c, const std::string& bed_path, do
       bed::writeVtk(dir + b, rig->world());
     }
     // No sample yet (a slow machine can pass 5 s before the first output interval): nothing to print.
-    if (std::chrono::duration<double>(now - last_print).count() > 5 && !rig->samples().empty()) {
-      last_print = now;
+    if (since_print.seconds() > 5 && !rig->samples().empty()) {
+      since_print.restart();
       const double pr = rig->progress();
       const auto& s = rig->samples().back();
       std::fprintf(stderr, "%s %3.0f%% t %.3f of %.3f s, DP %.1f N, sinkage %.1f mm, Fz %.0f N, about %s left\n",
                    label.c_str(), 100 * pr, s.t_s, rig->plannedTime(), s.dp_N, 1e3 * s.sinkage_m, s.fz_N,
-                   timeText(el * (1 - pr) / std::max(1e-9, pr - prog0)).c_str());
+                   util::timeText(el * (1 - pr) / std::max(1e-9, pr - prog0)).c_str());
     }
-    if (c.checkpoint_every_s > 0 && std::chrono::duration<double>(now - last_ck).count() > c.checkpoint_every_s) {
-      last_ck = now;
-      bed::writeFileAtomic(ck, rig->checkpoint());
+    if (c.checkpoint_every_s > 0 && since_ck.seconds() > c.checkpoint_every_s) {
+      since_ck.restart();
+      util::writeFileAtomic(ck, rig->checkpoint());
     }
     if (c.stop_after_steps > 0 && rig->stepsTaken() >= c.stop_after_steps) {
-      bed::writeFileAtomic(ck, rig->checkpoint());
+      util::writeFileAtomic(ck, rig->checkpoint());
       throw StoppedEarly(label + ": stopped at step " + std::to_string(rig->stepsTaken()) +
                          " as asked (--stop-after-steps); checkpoint " + ck + "; continue with --resume");
     }
@@ -192,8 +194,8 @@ CaseResult runWheelCase(const WheelRunConfig& c, const std::string& bed_path, do
   CaseResult r;
   r.slip = slip, r.omega_rad_s = omega, r.dir = dir;
   r.summary = rig->summary();
-  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  r.peak_rss_mb = bed::peakRssMb();
+  r.wall_s = t0.seconds();
+  r.peak_rss_mb = util::peakRssMb();
   r.steps = rig->stepsTaken();
   r.grains = static_cast<int>(rig->world().state().size());
   // Outputs.
@@ -206,14 +208,14 @@ CaseResult runWheelCase(const WheelRunConfig& c, const std::string& bed_path, do
       os << s.t_s << "," << s.x_m << "," << s.z_m << "," << s.vx_m_s << "," << s.vz_m_s << "," << s.omega_rad_s << ","
          << s.angle_rad << "," << s.dp_N << "," << s.fz_N << "," << s.torque_Nm << "," << s.sinkage_m << ","
          << s.load_N << "," << s.contacts << "," << (s.driving ? 1 : 0) << "\n";
-    bed::writeFileAtomic(dir + "/series.csv", os.str());
+    util::writeFileAtomic(dir + "/series.csv", os.str());
     std::ostringstream cs;
     cs.precision(10);
     cs << "# contact forces on the wheel at the last step (force on the wheel, world frame)\nparticle,x_m,y_m,z_m,fx_N,fy_N,fz_N\n";
     for (const auto& k : rig->world().meshContacts(rig->meshIndex()))
       cs << k.particle << "," << k.point_m.x() << "," << k.point_m.y() << "," << k.point_m.z() << "," << k.force_N.x()
          << "," << k.force_N.y() << "," << k.force_N.z() << "\n";
-    bed::writeFileAtomic(dir + "/contacts.csv", cs.str());
+    util::writeFileAtomic(dir + "/contacts.csv", cs.str());
   }
   bed::writeVtk(dir + "/final", rig->world());
   {
@@ -227,18 +229,18 @@ CaseResult runWheelCase(const WheelRunConfig& c, const std::string& bed_path, do
   // a summary and no checkpoint, so a run killed anywhere before this point resumes from its
   // checkpoint and writes every output again. The plot reads the summary from a temporary copy.
   const std::string summary = caseJson(r, c) + "\n";
-  bed::writeFileAtomic(dir + "/summary.plot.json", summary);
+  util::writeFileAtomic(dir + "/summary.plot.json", summary);
   runPlot("plot_wheel.py", {dir + "/series.csv", dir + "/summary.plot.json", dir + "/timeseries.png"});
   fs::remove(dir + "/summary.plot.json");
-  bed::writeFileAtomic(dir + "/summary.json", summary);
+  util::writeFileAtomic(dir + "/summary.json", summary);
   fs::remove(ck);
   return r;
 }
 
 int runWheelSweep(const WheelRunConfig& c, bool resume) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const util::Stopwatch t0;
   const std::string bed_path = ensureBed(c, resume);
-  const auto t_cases = std::chrono::steady_clock::now();
+  const util::Stopwatch t_cases;
   int ran = 0;
   std::vector<CaseResult> res;
   const int ncase = static_cast<int>(c.slips.size() * c.omegas.size());
@@ -257,9 +259,9 @@ int runWheelSweep(const WheelRunConfig& c, bool resume) {
       }
       res.push_back(runWheelCase(c, bed_path, slip, omega, dir, resume, label));
       ++ran;
-      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cases).count();
-      std::cerr << label << " done in " << timeText(res.back().wall_s) << "; sweep about "
-                << timeText(el / ran * (ncase - k)) << " left\n";
+      const double el = t_cases.seconds();
+      std::cerr << label << " done in " << util::timeText(res.back().wall_s) << "; sweep about "
+                << util::timeText(el / ran * (ncase - k)) << " left\n";
     }
   // Sweep table in the `interlock table` format (plot_sweep.py and `table` read it).
   TableConfig tc;
@@ -300,11 +302,11 @@ int runWheelSweep(const WheelRunConfig& c, bool resume) {
                         S.dp_N - B.dp_N, std::hypot(S.dp_se_N, B.dp_se_N), 1e3 * (S.sinkage_m - B.sinkage_m),
                         1e3 * std::hypot(S.sinkage_se_m, B.sinkage_se_m));
         }
-    bed::writeFileAtomic(c.out_dir + "/rate_check.csv", rc.str());
+    util::writeFileAtomic(c.out_dir + "/rate_check.csv", rc.str());
   }
-  const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double el = t0.seconds();
   std::printf("sweep of %d cases in %s (bed %s); wrote %s/sweep.csv, sweep.json, sweep.png\n", ncase,
-              timeText(el).c_str(), bed_path.c_str(), c.out_dir.c_str());
+              util::timeText(el).c_str(), bed_path.c_str(), c.out_dir.c_str());
   return 0;
 }
 
@@ -352,8 +354,8 @@ int runWheelConvergence(const WheelRunConfig& base, double slip) {
                   1e3 * esk, S.steady ? "yes" : "no", res[k].wall_s);
     md << row;
   }
-  bed::writeFileAtomic(base.out_dir + "/convergence.csv", csv.str());
-  bed::writeFileAtomic(base.out_dir + "/convergence.md", md.str());
+  util::writeFileAtomic(base.out_dir + "/convergence.csv", csv.str());
+  util::writeFileAtomic(base.out_dir + "/convergence.md", md.str());
   std::cout << md.str();
   return 0;
 }

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "bed/bedfile.hpp"
+#include "shapes/util/files.hpp"
 
 namespace interlock::wheel {
 
@@ -124,7 +125,7 @@ void writeStl(const std::string& path, const TriangleMesh& m, const std::string&
     os << "  endloop\n endfacet\n";
   }
   os << "endsolid " << name << "\n";
-  bed::writeFileAtomic(path, os.str());
+  util::writeFileAtomic(path, os.str());
 }
 
 }  // namespace interlock::wheel

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "shapes/util/files.hpp"
 #include "studies/cli/contact_json.hpp"
 #include "bed/bedfile.hpp"
 #include "bed/presets.hpp"
@@ -388,7 +389,7 @@ int main(int argc, char** argv) {
                                           {"soil", sy_soil},
                                           {"source", sy_source.empty() ? std::string(src) : sy_source}},
                                          sy_tq_sd);
-      bed::writeFileAtomic(sy_out, studies::measuredCsv(d));
+      util::writeFileAtomic(sy_out, studies::measuredCsv(d));
       std::printf("wrote %s: %zu slips\n", sy_out.c_str(), d.points.size());
       return 0;
     }

@@ -38,6 +38,7 @@
 
 #include "bed/bedfile.hpp"
 #include "contact/laws.hpp"
+#include "shapes/util/files.hpp"
 #include "studies/config/wheel_config.hpp"
 #include "studies/wheel_study.hpp"
 #include "wheel/geometry.hpp"
@@ -179,7 +180,7 @@ int main(int argc, char** argv) {
            << " " << om.z() << "\n";
       }
       os << n + 1 << " 0 0 0 0 0 0\n" << n + 2 << " 0 0 0 0 0 0\n";
-      bed::writeFileAtomic(out + "/bed.data", os.str());
+      util::writeFileAtomic(out + "/bed.data", os.str());
     }
     wheel::writeStl(out + "/wheel_mesh.stl", *M.mesh, "wheel");
     {
@@ -193,7 +194,7 @@ int main(int argc, char** argv) {
       os.precision(5);
       os << "# undisturbed surface under the wheel's track (interlock Rig::undisturbedSurface)\nx_m,surface_m\n";
       for (double x = 0; x <= L + 1e-12; x += 0.001) os << x << "," << rig.undisturbedSurface(x) << "\n";
-      bed::writeFileAtomic(out + "/surface.csv", os.str());
+      util::writeFileAtomic(out + "/surface.csv", os.str());
     }
     // Walls: the bed box as LIGGGHTS primitive planes (interlock's box: floor z = 0, x = 0, L, y = 0, W).
     std::set<std::string> names;
@@ -219,7 +220,7 @@ int main(int argc, char** argv) {
     var("v_carriage", v), var("omega", omega), var("load", p.load_N), var("m_rig", m_rig);
     var("ramp", p.ramp_time_s), var("spin", p.spinup_time_s), var("c_bounce", p.vertical_damping_Ns_m);
     var("tau_mean", p.damping_window_s);
-    bed::writeFileAtomic(out + "/params.in", v_in.str());
+    util::writeFileAtomic(out + "/params.in", v_in.str());
 
     json P{{"config", cfg_path},
            {"bed_file", bed_path},
@@ -259,7 +260,7 @@ int main(int argc, char** argv) {
            {"walls", planes},
            {"skin_m", w.config().skin_fraction * 0.5 * p.grain_size_m},
            {"time_step_report", w.timeStepReport()}};
-    bed::writeFileAtomic(out + "/params.json", P.dump(2) + "\n");
+    util::writeFileAtomic(out + "/params.json", P.dump(2) + "\n");
     std::printf("exported %zu spheres, wheel (%zu triangles) at (%.4f, %.4f, %.4f), dt %.4g s, %ld steps, to %s\n",
                 s.size(), M.mesh->triangles().size(), c0.x(), c0.y(), c0.z(), dt, steps, out.c_str());
     return 0;

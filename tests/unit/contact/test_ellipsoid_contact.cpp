@@ -10,7 +10,7 @@
 #include "contact/analytic.hpp"
 #include "contact/convex_body.hpp"
 #include "contact/scenes.hpp"
-#include "shapes/rng.hpp"
+#include "shapes/util/rng.hpp"
 
 using namespace interlock;
 

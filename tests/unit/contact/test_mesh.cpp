@@ -5,7 +5,7 @@
 
 #include "contact/analytic.hpp"
 #include "contact/mesh.hpp"
-#include "shapes/rng.hpp"
+#include "shapes/util/rng.hpp"
 
 using namespace interlock;
 

@@ -7,7 +7,7 @@
 #include <fstream>
 
 #include "shapes/polyhedron.hpp"
-#include "shapes/rng.hpp"
+#include "shapes/util/rng.hpp"
 
 using namespace interlock;
 

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "shapes/rng.hpp"
+#include "shapes/util/rng.hpp"
 #include "shapes/sphere_union.hpp"
 #include "shapes/trisphere.hpp"
 

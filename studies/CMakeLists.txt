@@ -1,7 +1,16 @@
-add_library(interlock_studies scorecard.cpp table.cpp bench_settle.cpp cli/contact_json.cpp
-            config/yaml_check.cpp config/soil_file.cpp
-            config/bed_config.cpp bed_study.cpp config/wheel_config.cpp wheel_study.cpp triaxial_study.cpp
-            measured.cpp farm.cpp sweep.cpp calibrate.cpp diagnose.cpp)
+# One folder a job (studies/README.md): the command line, readers and writers, one-run commands,
+# the task farm, calibration, diagnosis, tables, benchmarks of the code itself, plot launching.
+add_library(interlock_studies
+            cli/contact_json.cpp
+            config/yaml_check.cpp config/soil_file.cpp config/bed_config.cpp config/wheel_config.cpp
+            io/measured.cpp
+            run/bed_study.cpp run/wheel_study.cpp run/triaxial_study.cpp
+            sweep/farm.cpp sweep/sweep.cpp
+            calibrate/calibrate.cpp
+            diagnose/diagnose.cpp
+            table/table.cpp
+            bench/scorecard.cpp bench/bench_settle.cpp
+            plots/run_plot.cpp)
 target_compile_definitions(interlock_studies PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(interlock_studies PUBLIC interlock_contact interlock_integrate interlock_bed interlock_wheel yaml-cpp
                       PRIVATE nlohmann_json::nlohmann_json)

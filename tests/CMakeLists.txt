@@ -63,7 +63,7 @@ set_tests_properties(cli.table_wong_reece_writes_csv_and_json PROPERTIES LABELS 
 # plot_sweep.py: classical-model table plus measured data to one PNG; bad measured data is named.
 add_test(NAME cli.plot_sweep_makes_png COMMAND ${CMAKE_COMMAND}
   -DCMD=${CLI} -DCONFIG=${PROJECT_SOURCE_DIR}/studies/configs/table_wong_reece.yaml
-  -DPLOT=${PROJECT_SOURCE_DIR}/studies/plot_sweep.py -DWORK=${CMAKE_CURRENT_BINARY_DIR}/plot_case
+  -DPLOT=${PROJECT_SOURCE_DIR}/studies/plots/plot_sweep.py -DWORK=${CMAKE_CURRENT_BINARY_DIR}/plot_case
   -P ${CMAKE_CURRENT_SOURCE_DIR}/plot_case.cmake)
 set_tests_properties(cli.plot_sweep_makes_png PROPERTIES LABELS unit)
 

@@ -9,7 +9,7 @@
 #  - the second diagnosis, sharing the runs folder, runs no case again;
 #  - bad input (measured data, plan) is named with the file and the field, exit != 0.
 # -DCMD=interlock -DWORK=folder
-include(${CMAKE_CURRENT_LIST_DIR}/../studies/diagnose_common.cmake)
+include(${CMAKE_CURRENT_LIST_DIR}/../studies/diagnose/diagnose_common.cmake)
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 configure_file(${CMAKE_CURRENT_LIST_DIR}/../studies/configs/wheel_tiny.yaml ${WORK}/wheel.yaml COPYONLY)  # the shared tiny case

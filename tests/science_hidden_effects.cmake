@@ -18,7 +18,7 @@
 # estimated from three runs were redrawn; 2e-4 if they had been known).
 # usage: cmake -DCMD=interlock -DWORK=folder -P tests/science_hidden_effects.cmake
 cmake_minimum_required(VERSION 3.18)  # script mode: IN_LIST and string(JSON)
-include(${CMAKE_CURRENT_LIST_DIR}/../studies/diagnose_common.cmake)
+include(${CMAKE_CURRENT_LIST_DIR}/../studies/diagnose/diagnose_common.cmake)
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 configure_file(${CMAKE_CURRENT_LIST_DIR}/../studies/configs/wheel_tiny.yaml ${WORK}/wheel.yaml COPYONLY)

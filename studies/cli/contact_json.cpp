@@ -7,7 +7,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "studies/json_file.hpp"
+#include "studies/io/json_file.hpp"
 
 namespace interlock::cli {
 

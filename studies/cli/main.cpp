@@ -12,18 +12,18 @@
 #include "studies/cli/contact_json.hpp"
 #include "bed/bedfile.hpp"
 #include "bed/presets.hpp"
-#include "studies/bed_study.hpp"
-#include "studies/bench_settle.hpp"
+#include "studies/run/bed_study.hpp"
+#include "studies/bench/bench_settle.hpp"
 #include "studies/config/bed_config.hpp"
 #include "studies/config/wheel_config.hpp"
-#include "studies/wheel_study.hpp"
-#include "studies/sweep.hpp"
-#include "studies/calibrate.hpp"
-#include "studies/diagnose.hpp"
+#include "studies/run/wheel_study.hpp"
+#include "studies/sweep/sweep.hpp"
+#include "studies/calibrate/calibrate.hpp"
+#include "studies/diagnose/diagnose.hpp"
 #include "studies/config/yaml_check.hpp"
-#include "studies/scorecard.hpp"
-#include "studies/table.hpp"
-#include "studies/triaxial_study.hpp"
+#include "studies/bench/scorecard.hpp"
+#include "studies/table/table.hpp"
+#include "studies/run/triaxial_study.hpp"
 
 using namespace interlock;
 
@@ -173,7 +173,7 @@ int main(int argc, char** argv) {
   cal->add_option("--out", cal_out, "output folder (default: the config's)");
 
   // interlock diagnose: what the baseline gets wrong against measured data, the cause, the gain
-  // (studies/diagnose.hpp). Self-contained like triaxial below.
+  // (studies/diagnose/diagnose.hpp). Self-contained like triaxial below.
   {
     struct DiagnoseOptions {
       std::string measured, baseline, plan, out, runs;
@@ -184,10 +184,10 @@ int main(int argc, char** argv) {
     };
     auto o = std::make_shared<DiagnoseOptions>();
     auto* dg = app.add_subcommand("diagnose", "what the simulation gets wrong against measured data, the cause, the gain");
-    dg->add_option("MEASURED", o->measured, "measured wheel data (CSV, studies/measured.hpp)")->required();
+    dg->add_option("MEASURED", o->measured, "measured wheel data (CSV, studies/io/measured.hpp)")->required();
     dg->add_option("--baseline", o->baseline, "the baseline wheel config (YAML), e.g. studies/configs/wheel_quick.yaml")
         ->required();
-    dg->add_option("--plan", o->plan, "diagnosis plan (YAML): fit slips, replicates, candidates, triaxial; see studies/diagnose.hpp");
+    dg->add_option("--plan", o->plan, "diagnosis plan (YAML): fit slips, replicates, candidates, triaxial; see studies/diagnose/diagnose.hpp");
     dg->add_option("--out", o->out, "output folder (default: the plan's, else out/diagnose)");
     dg->add_option("--runs", o->runs, "folder of the case runs (default <out>/runs; share it to reuse runs)");
     dg->add_option("--jobs", o->jobs, "cases at once on this machine (ignored under mpirun)");
@@ -214,7 +214,7 @@ int main(int argc, char** argv) {
     });
   }
 
-  // interlock triaxial: the triaxial test per shape (bed/triaxial.hpp, studies/triaxial_study.hpp).
+  // interlock triaxial: the triaxial test per shape (bed/triaxial.hpp, studies/run/triaxial_study.hpp).
   // Self-contained: its callback runs the study once parsing is done and exits with its code, so
   // nothing else in main needs to know about it.
   {

@@ -1,7 +1,7 @@
-# interlock diagnose plan for the quick examples (studies/diagnose_quick.sh): the quick preset's
+# interlock diagnose plan for the quick examples (studies/diagnose/diagnose_quick.sh): the quick preset's
 # tri-sphere wheel sweep (wheel_quick.yaml) as the baseline, measured slips 0, 0.3, 0.7 (one per
 # mobility regime), fitted at 0 and 0.3, 0.7 held back. The five candidate extensions of
-# studies/diagnose.hpp with short ladders (measured on the 2 shared cores, 2 jobs: a tri-sphere
+# studies/diagnose/diagnose.hpp with short ladders (measured on the 2 shared cores, 2 jobs: a tri-sphere
 # case 3-4 min, a polyhedral one 14-27 min, the polyhedral bed of seed 2 60 min): the runs folder
 # is shared by both examples, so every case runs once.
 replicates: 2

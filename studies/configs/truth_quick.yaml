@@ -1,5 +1,5 @@
 # interlock sweep studies/configs/truth_quick.yaml — "measured" data for the quick diagnosis
-# examples (studies/diagnose_quick.sh), from two models on the quick preset's soil:
+# examples (studies/diagnose/diagnose_quick.sh), from two models on the quick preset's soil:
 #  - angular: polyhedral grains (the shape comparison's polyhedron bed: same box, seed,
 #    volume-equivalent size and target packing 0.62), run at the bed's step;
 #  - none: the baseline's own model (tri-spheres).

@@ -24,14 +24,14 @@
 #include "contact/mesh_io.hpp"
 #include "shapes/polyhedron.hpp"
 #include "shapes/stl.hpp"
-#include "studies/calibrate.hpp"
+#include "studies/calibrate/calibrate.hpp"
 #include "studies/cli/contact_json.hpp"
 #include "studies/config/bed_config.hpp"
 #include "studies/config/soil_file.hpp"
 #include "studies/config/wheel_config.hpp"
-#include "studies/measured.hpp"
-#include "studies/sweep.hpp"
-#include "studies/table.hpp"
+#include "studies/io/measured.hpp"
+#include "studies/sweep/sweep.hpp"
+#include "studies/table/table.hpp"
 #include "wheel/rig.hpp"
 
 namespace {

@@ -7,7 +7,7 @@
 
 #include <iostream>
 
-#include "studies/scorecard.hpp"
+#include "studies/bench/scorecard.hpp"
 
 using namespace interlock;
 
@@ -58,7 +58,7 @@ TEST(NarrowphaseScorecard, BackendFailuresAreCountedAndSurfaced) {
 }
 
 TEST(NarrowphaseScorecard, EllipsoidPairsAgreeWithTheDirectMinimumOfTheOverlap) {
-  // Ellipsoids have no exact SAT. Scored against certificates (studies/scorecard.cpp): the
+  // Ellipsoids have no exact SAT. Scored against certificates (studies/bench/scorecard.cpp): the
   // reference is the minimum of the projected overlap over 600+ refined directions (an upper
   // bound on the depth), decisions against an ellipsoid-triangle test that is exact. Without the
   // refinement of EPA's answer (contact/overlap_reference.cpp) 34 of 300 ellipsoid-polyhedron

@@ -4,7 +4,7 @@
 ///
 ///   interlock-peer-export WHEEL_CONFIG.yaml --slip I [--omega W] --out DIR
 ///
-/// It sets the case up exactly as `interlock wheel` does (studies/wheel_study.cpp runWheelCase:
+/// It sets the case up exactly as `interlock wheel` does (studies/run/wheel_study.cpp runWheelCase:
 /// the bed file, its length, width and grain size from the bed's metadata, wheel::Rig's
 /// constructor, which places the wheel 0.5 mm above the highest grain under it and applies the
 /// run's grain contact parameters), then writes from that very rig:
@@ -40,7 +40,7 @@
 #include "contact/laws.hpp"
 #include "shapes/util/files.hpp"
 #include "studies/config/wheel_config.hpp"
-#include "studies/wheel_study.hpp"
+#include "studies/run/wheel_study.hpp"
 #include "wheel/geometry.hpp"
 #include "wheel/rig.hpp"
 

@@ -9,7 +9,7 @@
 #include <fstream>
 
 #include "studies/config/wheel_config.hpp"
-#include "studies/diagnose.hpp"
+#include "studies/diagnose/diagnose.hpp"
 
 using namespace interlock::studies;
 namespace fs = std::filesystem;

@@ -7,10 +7,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "studies/calibrate.hpp"
+#include "studies/calibrate/calibrate.hpp"
 #include "studies/config/yaml_check.hpp"
-#include "studies/measured.hpp"
-#include "studies/sweep.hpp"
+#include "studies/io/measured.hpp"
+#include "studies/sweep/sweep.hpp"
 
 using namespace interlock::studies;
 namespace fs = std::filesystem;

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "studies/calibrate.hpp"
+#include "studies/calibrate/calibrate.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -17,8 +17,9 @@
 #include "bed/presets.hpp"
 #include "shapes/util/clock.hpp"
 #include "shapes/util/files.hpp"
-#include "studies/bed_study.hpp"
-#include "studies/table.hpp"
+#include "studies/plots/run_plot.hpp"
+#include "studies/run/bed_study.hpp"
+#include "studies/table/table.hpp"
 
 namespace interlock::studies {
 

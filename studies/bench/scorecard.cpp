@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "studies/scorecard.hpp"
+#include "studies/bench/scorecard.hpp"
 
 #include <algorithm>
 #include <cmath>

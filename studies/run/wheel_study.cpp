@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "studies/wheel_study.hpp"
+#include "studies/run/wheel_study.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -15,9 +15,10 @@
 #include "shapes/util/clock.hpp"
 #include "shapes/util/files.hpp"
 #include "shapes/util/resources.hpp"
-#include "studies/bed_study.hpp"
-#include "studies/json_file.hpp"
-#include "studies/table.hpp"
+#include "studies/plots/run_plot.hpp"
+#include "studies/run/bed_study.hpp"
+#include "studies/io/json_file.hpp"
+#include "studies/table/table.hpp"
 
 namespace interlock::studies {
 

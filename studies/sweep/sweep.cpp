@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "studies/sweep.hpp"
+#include "studies/sweep/sweep.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -22,10 +22,11 @@
 #include "shapes/util/binio.hpp"
 #include "shapes/util/clock.hpp"
 #include "shapes/util/files.hpp"
-#include "studies/bed_study.hpp"
+#include "studies/plots/run_plot.hpp"
+#include "studies/run/bed_study.hpp"
 #include "studies/config/yaml_check.hpp"
-#include "studies/json_file.hpp"
-#include "studies/table.hpp"
+#include "studies/io/json_file.hpp"
+#include "studies/table/table.hpp"
 
 namespace interlock::studies {
 

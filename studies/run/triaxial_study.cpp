@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "studies/triaxial_study.hpp"
+#include "studies/run/triaxial_study.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -12,7 +12,8 @@
 #include "bed/bedfile.hpp"
 #include "shapes/util/clock.hpp"
 #include "shapes/util/files.hpp"
-#include "studies/bed_study.hpp"
+#include "studies/plots/run_plot.hpp"
+#include "studies/run/bed_study.hpp"
 
 namespace interlock::studies {
 

@@ -21,9 +21,6 @@ bed::Progress stderrProgress(int layers);
 /// Layer checkpoints go to out_dir/bed.ilck; with `resume` a killed run continues from it.
 int runBed(const bed::BedSpec& spec, const std::string& out_dir, bool resume = false);
 
-/// Runs a plot script from studies/ with /usr/bin/python3; false (and a warning) if it fails.
-bool runPlot(const std::string& script, const std::vector<std::string>& args);
-
 /// The same spec with another grain shape at the same volume-equivalent size distribution.
 bed::BedSpec withShape(const bed::BedSpec& base, bed::GrainKind k);
 

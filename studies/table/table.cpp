@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "studies/table.hpp"
+#include "studies/table/table.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -6,9 +6,9 @@
 # blow-up) or an overlap over max_overlap_fraction (0.25 of the grain size), and on any failed
 # narrowphase query. Prints the bounds it ran under and what the series shows (Fz against the
 # load, DP and sinkage drift over the second half, largest |vz|).
-# usage: studies/soak.sh [OUT=out/soak] [THREADS=2]
+# usage: studies/bench/soak.sh [OUT=out/soak] [THREADS=2]
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 OUT=${1:-out/soak}
 THREADS=${2:-2}
 CLI=./build/studies/interlock

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "studies/bench_settle.hpp"
+#include "studies/bench/bench_settle.hpp"
 
 #include <chrono>
 #include <cstdio>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "studies/farm.hpp"
+#include "studies/sweep/farm.hpp"
 
 #include <sys/mman.h>
 #include <sys/wait.h>
@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "shapes/util/clock.hpp"
-#include "studies/bed_study.hpp"
+#include "studies/run/bed_study.hpp"
 
 #ifdef INTERLOCK_HAVE_MPI
 #include <mpi.h>

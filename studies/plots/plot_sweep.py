@@ -5,7 +5,7 @@
 
 usage: plot_sweep.py OUT.png TABLE.json [TABLE.json ...] [--measured FILE.csv] [--load N]
 
-Measured CSV: studies/measured.hpp's format ('#' lines, then slip and any of dp_N|dp_kN,
+Measured CSV: studies/io/measured.hpp's format ('#' lines, then slip and any of dp_N|dp_kN,
 sinkage_m|sinkage_mm with their _sd_ spreads). Uses Debian's python3-matplotlib (installed by
 setup.sh). Beside OUT.png it writes OUT.png.json: every labelled series as drawn (read back from
 the plot's own lines, in the axes' units: N and mm), so a test can check the plotted numbers.
@@ -25,7 +25,7 @@ def fail(msg):
     sys.exit(2)
 
 
-# Measured columns as studies/measured.hpp names them, with their factor to SI.
+# Measured columns as studies/io/measured.hpp names them, with their factor to SI.
 UNITS = {"dp_N": ("dp_N", 1.0), "dp_kN": ("dp_N", 1e3), "dp_sd_N": ("dp_sd_N", 1.0), "dp_sd_kN": ("dp_sd_N", 1e3),
          "sinkage_m": ("sinkage_m", 1.0), "sinkage_mm": ("sinkage_m", 1e-3), "sinkage_sd_m": ("sinkage_sd_m", 1.0),
          "sinkage_sd_mm": ("sinkage_sd_m", 1e-3), "torque_Nm": ("torque_Nm", 1.0), "torque_sd_Nm": ("torque_sd_Nm", 1.0),

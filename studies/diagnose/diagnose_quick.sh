@@ -5,9 +5,9 @@
 # sinkage sd 1 mm), 3) `interlock diagnose` of each against the quick tri-sphere baseline with
 # the plan diagnose_quick.yaml. Both diagnoses share one runs folder (out/diagnose-quick-runs):
 # the second reuses every case of the first. Reports: out/diagnose-quick-{angular,none}/.
-# usage: studies/diagnose_quick.sh [JOBS=1]
+# usage: studies/diagnose/diagnose_quick.sh [JOBS=1]
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 JOBS=${1:-1}
 CLI=./build/studies/interlock
 $CLI sweep studies/configs/truth_quick.yaml --jobs "$JOBS"

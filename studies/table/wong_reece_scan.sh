@@ -4,9 +4,9 @@
 # MMS set, the largest fall of Wong-Reece DP as driving slip rises 0 -> 0.99 (110 N, MER wheel)
 # over a grid of shear deformation modulus K and theta_m slip coefficient c2, everything else as
 # transcribed. Runs `interlock table` once per grid point on a temporary soil file.
-# usage: studies/wong_reece_scan.sh [OUT=docs/results/wong_reece_scan.csv]
+# usage: studies/table/wong_reece_scan.sh [OUT=docs/results/wong_reece_scan.csv]
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 OUT=${1:-docs/results/wong_reece_scan.csv}
 CLI=./build/studies/interlock
 tmp=$(mktemp -d)

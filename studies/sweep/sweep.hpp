@@ -7,7 +7,7 @@
 ///   base: wheel_quick.yaml          # a wheel config (interlock wheel), or  preset: quick
 ///   slips: [0, 0.3, 0.7]            # optional: replaces the base's rig.slips
 ///   omegas_rad_s: [2]               # optional
-///   measured: data.csv              # optional: measured data (studies/measured.hpp) to compare with
+///   measured: data.csv              # optional: measured data (studies/io/measured.hpp) to compare with
 ///   variants:                       # optional (default: the base alone, named 'base')
 ///     - name: sphere                # a folder name: letters, digits, '.', '_', '-', '+'
 ///       set: {bed: {grain: {shape: sphere}}}   # merged over the base config (maps merge, the rest replaces)
@@ -27,9 +27,9 @@
 
 #include "studies/config/wheel_config.hpp"
 #include "studies/config/yaml_check.hpp"
-#include "studies/farm.hpp"
-#include "studies/measured.hpp"
-#include "studies/wheel_study.hpp"
+#include "studies/sweep/farm.hpp"
+#include "studies/io/measured.hpp"
+#include "studies/run/wheel_study.hpp"
 
 namespace interlock::studies {
 

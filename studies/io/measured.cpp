@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "studies/measured.hpp"
+#include "studies/io/measured.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -5,7 +5,7 @@
 /// (they used i <= 0.5), then the best fit run at the remaining measured slips as a prediction.
 ///
 ///   base: wheel_quick.yaml        # or preset: quick
-///   measured: data.csv            # studies/measured.hpp format
+///   measured: data.csv            # studies/io/measured.hpp format
 ///   fit_slips: [0, 0.1, 0.3]      # default: the measured slips <= 0.5
 ///   packings: [0.58, 0.60, 0.62]  # bed target packing (a bed per packing, shared by frictions)
 ///   frictions: [0.3, 0.55, 0.8]   # grain-grain friction during the wheel run
@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "studies/sweep.hpp"
+#include "studies/sweep/sweep.hpp"
 
 namespace interlock::studies {
 

@@ -8,13 +8,13 @@
 #   - the quick preset's sweep: its tri-sphere bed's state_hash, and sweep.json less wall time
 #     and peak memory.
 # Any difference fails the script. About 25 min on 2 cores for both binaries.
-# usage: studies/bit_identity.sh OLD_INTERLOCK NEW_INTERLOCK [OUT_DIR] [PARTS]
+# usage: studies/bench/bit_identity.sh OLD_INTERLOCK NEW_INTERLOCK [OUT_DIR] [PARTS]
 #   PARTS: any of "bench bed sweep" (default: all three)
 set -euo pipefail
 old=$(realpath "$1"); new=$(realpath "$2"); out=${3:-out/bit_identity}; parts=${4:-bench bed sweep}
 mkdir -p "$out"
 out=$(realpath "$out")
-here=$(cd "$(dirname "$0")/.." && pwd)
+here=$(cd "$(dirname "$0")/../.." && pwd)
 fail=0
 hash_of() { python3 -c "import json,sys; print(json.loads(sys.stdin.read().strip().splitlines()[-1])['state_hash'])"; }
 compare() {  # label old new

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "studies/diagnose.hpp"
+#include "studies/diagnose/diagnose.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -19,8 +19,9 @@
 #include "bed/triaxial.hpp"
 #include "shapes/util/clock.hpp"
 #include "shapes/util/files.hpp"
-#include "studies/bed_study.hpp"
-#include "studies/triaxial_study.hpp"
+#include "studies/plots/run_plot.hpp"
+#include "studies/run/bed_study.hpp"
+#include "studies/run/triaxial_study.hpp"
 
 namespace interlock::studies {
 

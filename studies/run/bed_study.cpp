@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "studies/bed_study.hpp"
+#include "studies/run/bed_study.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -15,10 +15,7 @@
 #include "bed/picture.hpp"
 #include "shapes/util/clock.hpp"
 #include "shapes/util/files.hpp"
-
-#ifndef INTERLOCK_SOURCE_DIR
-#define INTERLOCK_SOURCE_DIR "."
-#endif
+#include "studies/plots/run_plot.hpp"
 
 namespace interlock::studies {
 
@@ -124,14 +121,6 @@ bed::Progress stderrProgress(int layers) {
     std::cerr << "[" << util::timeText(el) << eta << "] " << s << std::endl;
   };
   return p;
-}
-
-bool runPlot(const std::string& script, const std::vector<std::string>& args) {
-  std::string cmd = "/usr/bin/python3 '" + std::string(INTERLOCK_SOURCE_DIR) + "/studies/" + script + "'";
-  for (const auto& a : args) cmd += " '" + a + "'";
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) std::cerr << "interlock: warning: plot failed (" << cmd << "); the CSV is written\n";
-  return rc == 0;
 }
 
 int runBed(const bed::BedSpec& spec, const std::string& out, bool resume) {

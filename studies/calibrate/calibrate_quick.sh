@@ -5,9 +5,9 @@
 # measured data from it with seeded noise (DP sd 2 N, sinkage sd 1 mm), 3) the 2 x 2 calibration
 # (calibrate_quick.yaml), which should find packing 0.62, friction 0.55 and predict i = 0.5, 0.7.
 # Replace step 1-2 by lab data in the same CSV format for a real calibration.
-# usage: studies/calibrate_quick.sh [JOBS=2]
+# usage: studies/calibrate/calibrate_quick.sh [JOBS=2]
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 JOBS=${1:-2}
 CLI=./build/studies/interlock
 $CLI sweep studies/configs/truth_mu055.yaml --jobs "$JOBS"

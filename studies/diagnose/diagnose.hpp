@@ -73,7 +73,7 @@
 #include <string>
 #include <vector>
 
-#include "studies/sweep.hpp"
+#include "studies/sweep/sweep.hpp"
 
 namespace interlock::studies {
 

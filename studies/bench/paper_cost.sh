@@ -6,10 +6,10 @@
 # 387,667 tri-spheres deposited as one loose layer and settled only 0.01 s (dense, not at rest).
 # The wheel then runs two step counts; the difference gives the cost per step without the
 # start-up (reading the bed, height map) and the checkpoint written at the stop.
-# usage: studies/paper_cost.sh [OUT=out/paper-cost] [STEPS_A=100] [STEPS_B=200] [THREADS=2]
+# usage: studies/bench/paper_cost.sh [OUT=out/paper-cost] [STEPS_A=100] [STEPS_B=200] [THREADS=2]
 # (the rig advances 100 steps at a time: a run stops at the first multiple of 100 past STEPS)
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 OUT=${1:-out/paper-cost}
 A=${2:-100}
 B=${3:-200}

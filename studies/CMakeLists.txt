@@ -7,7 +7,8 @@ add_library(interlock_studies
             run/bed_study.cpp run/wheel_study.cpp run/triaxial_study.cpp
             sweep/farm.cpp sweep/sweep.cpp
             calibrate/calibrate.cpp
-            diagnose/diagnose.cpp
+            diagnose/diagnose.cpp diagnose/simulate.cpp diagnose/score.cpp diagnose/decide.cpp diagnose/verify.cpp
+            diagnose/report.cpp
             table/table.cpp
             bench/scorecard.cpp bench/bench_settle.cpp
             plots/run_plot.cpp)

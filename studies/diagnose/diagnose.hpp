@@ -153,10 +153,38 @@ struct Score {
 };
 Score scoreOf(const Prediction& p, const MeasuredData& m, const std::vector<double>& slips);
 
-/// Metrics of a baseline / candidate pair (observed value and bootstrap sd each).
-enum DiagMetric { RMSE_DP_B, RMSE_DP_C, RMSE_SK_B, RMSE_SK_C, CHI2_B, CHI2_C, GAIN, GAIN_DP, GAIN_SK, kOverall };
-// then per regime r (low, intermediate, high): kOverall + 6 r + {0: rmse_dp_b, 1: rmse_dp_c,
-// 2: rmse_sk_b, 3: rmse_sk_c, 4: chi2_b, 5: chi2_c}
+/// RMSE and chi2 of one model against the data over a set of slips.
+struct ModelFit {
+  double rmse_dp_N = 0, rmse_sinkage_m = 0, chi2 = 0;
+};
+/// Metrics of a baseline / candidate pair against the data, each model's residuals weighted by
+/// its own S (the data's uncertainty plus that model's realisation noise). One struct holds the
+/// observed values, another the parametric-bootstrap standard deviations of the same fields.
+struct PairMetrics {
+  ModelFit baseline, candidate;  ///< over every scored slip
+  double gain = 0;               ///< 1 - sqrt(chi2_candidate / chi2_baseline): share of the normalised misfit removed
+  double gain_dp_N = 0;          ///< RMSE DP baseline - candidate [N]
+  double gain_sinkage_m = 0;     ///< RMSE sinkage baseline - candidate [m]
+  struct Regime {
+    ModelFit baseline, candidate;
+  } regime[3];  ///< per mobility regime: low, intermediate, high (zero where it has no slip)
+
+  /// Calls f(field of m0, field of m1, ...) for every value, the same fields of each in turn (the
+  /// bootstrap's sums and the standard deviations go through this, so no field can be missed).
+  template <class F, class... M>
+  static void forEach(F&& f, M&... m) {
+    auto fit = [&](auto pick) {
+      f(pick(m).rmse_dp_N...), f(pick(m).rmse_sinkage_m...), f(pick(m).chi2...);
+    };
+    fit([](auto& x) -> auto& { return x.baseline; });
+    fit([](auto& x) -> auto& { return x.candidate; });
+    f(m.gain...), f(m.gain_dp_N...), f(m.gain_sinkage_m...);
+    for (int r = 0; r < 3; ++r) {
+      fit([r](auto& x) -> auto& { return x.regime[r].baseline; });
+      fit([r](auto& x) -> auto& { return x.regime[r].candidate; });
+    }
+  }
+};
 
 /// A candidate's predictions, one per level (complete: every measured slip finished).
 struct CandidateInput {
@@ -194,7 +222,7 @@ struct CandidateScore {
   bool complete = false, warranted = false, where_ok = false;
   bool beats_null = false;  ///< AIC gain above the 95 % point of the best-of-k gain with no effect
   std::string why;
-  std::vector<double> metric, metric_sd;  ///< DiagMetric order, against the baseline
+  PairMetrics metric, metric_sd;  ///< against the baseline: observed, and bootstrap sd
 };
 struct Decision {
   Score b_all, b_fit, b_held;
@@ -204,7 +232,7 @@ struct Decision {
   double regime_chi2[3] = {0, 0, 0};
   std::vector<double> regime_slips[3];
   int worst = -1;                    ///< the regime with the largest share of the baseline's chi2
-  std::vector<double> base_metric, base_sd;
+  PairMetrics base_metric, base_sd;  ///< the baseline against itself (its sd: the noise floor)
   std::vector<CandidateScore> scores;
   int cause = -1;                    ///< index into the candidates, or -1 (none)
   /// The best AIC gain the candidates reach on these data if none has an effect (bootstrap).

@@ -4,6 +4,7 @@
 // the default candidates derived from a baseline.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -206,7 +207,7 @@ TEST(DiagnoseDecision, NamesTheHiddenEffectWithARealGainAndNoneWhenNothingIsHidd
       ASSERT_GE(D.cause, 0) << name << " seed " << seed << ": " << D.verdict;
       EXPECT_EQ(candidates()[D.cause].name, name) << "seed " << seed << ": " << D.verdict;
       const auto& S = D.scores[D.cause];
-      EXPECT_GT(S.metric[GAIN], 2 * S.metric_sd[GAIN]);
+      EXPECT_GT(S.metric.gain, 2 * S.metric_sd.gain);
       EXPECT_GT(S.aic_gain, 4);
       EXPECT_FALSE(D.fits);
     }
@@ -420,7 +421,7 @@ TEST(DiagnoseDecision, CandidatesWithNoEffectAreNotNamed) {
     insufficient += D.verdict.rfind("insufficient evidence", 0) == 0;
     for (const auto& S : D.scores) {
       const bool held_ok = S.held.chi2 <= D.b_held.chi2;
-      if (S.complete && S.aic_gain >= 4 && S.metric[GAIN] > 2 * S.metric_sd[GAIN] && held_ok && S.where_ok) {
+      if (S.complete && S.aic_gain >= 4 && S.metric.gain > 2 * S.metric_sd.gain && held_ok && S.where_ok) {
         ++naive;
         break;
       }
@@ -587,7 +588,7 @@ TEST(DiagnoseDecision, TheGainsBootstrapSdMatchesItsSpreadOverRepeatedExperiment
     c.name = "rolling-resistance", c.parameters = 0, c.levels = {cand}, c.complete = {1};
     const Decision D = decide(dataWith(&rolling, 1.0, 900 + t), base, true, kSlips, fit, held, {c}, 0.05, 4, t);
     const auto& S = D.scores[0];
-    s1 += S.metric[GAIN], s2 += S.metric[GAIN] * S.metric[GAIN], sd_mean += S.metric_sd[GAIN] / trials;
+    s1 += S.metric.gain, s2 += S.metric.gain * S.metric.gain, sd_mean += S.metric_sd.gain / trials;
     aic1 += S.aic_gain, aic2 += S.aic_gain * S.aic_gain;
   }
   const double mean = s1 / trials, sd = std::sqrt(s2 / trials - mean * mean);
@@ -627,4 +628,26 @@ TEST(DiagnoseDecision, TwoCandidatesThatFitAlikeAreAmbiguousAndTheSeparatingMeas
   EXPECT_NE(D.separate.find("5.7 N m"), std::string::npos) << D.separate;
   EXPECT_NE(D.separate.find("4.3 N m"), std::string::npos) << D.separate;
   EXPECT_NE(D.separate.find("measure it"), std::string::npos) << D.separate;
+}
+
+// The bootstrap sums and standard deviations of the paired metrics go field by field through
+// PairMetrics::forEach: every field must be visited exactly once, or a metric's sd would be
+// silently zero (or counted twice). Numbering the fields through forEach must reach them all.
+TEST(DiagnosePairMetrics, ForEachVisitsEveryFieldExactlyOnce) {
+  PairMetrics m;
+  int n = 0;
+  PairMetrics::forEach([&](double& x) { x += ++n; }, m);
+  EXPECT_EQ(static_cast<std::size_t>(n) * sizeof(double), sizeof(PairMetrics));  // all doubles, none missed
+  // Each field got its own number once: the numbers 1..n are all present.
+  std::vector<double> seen;
+  PairMetrics::forEach([&](const double& x) { seen.push_back(x); }, m);
+  std::sort(seen.begin(), seen.end());
+  for (int k = 0; k < n; ++k) EXPECT_EQ(seen[k], k + 1.0);
+  // Named fields are the ones the visitor reached (no copy in between).
+  EXPECT_GT(m.gain, 0);
+  EXPECT_GT(m.regime[2].candidate.chi2, 0);
+  // Several structs are walked in step: the same field of each.
+  PairMetrics a, b;
+  PairMetrics::forEach([](double& x, const double& y) { x = 2 * y; }, a, m);
+  PairMetrics::forEach([&](const double& x, const double& y, const double& z) { EXPECT_EQ(x, 2 * y) << z; }, a, m, b);
 }

@@ -3,7 +3,7 @@
 add_library(interlock_studies
             cli/contact_json.cpp
             config/yaml_check.cpp config/soil_file.cpp config/bed_config.cpp config/wheel_config.cpp
-            io/measured.cpp
+            io/measured.cpp io/results_json.cpp
             run/bed_study.cpp run/wheel_study.cpp run/triaxial_study.cpp
             sweep/farm.cpp sweep/sweep.cpp
             calibrate/calibrate.cpp

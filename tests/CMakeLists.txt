@@ -20,10 +20,12 @@ target_compile_definitions(test_contact PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_
 interlock_test(test_integrate unit interlock_integrate unit/integrate/test_world.cpp)
 interlock_test(test_bed unit interlock_bed unit/bed/test_bed.cpp)
 interlock_test(test_triaxial unit interlock_bed unit/bed/test_triaxial.cpp)
-# The shipped soil files are read through studies/config/soil_file (yaml-cpp lives in studies/).
-interlock_test(test_wheel unit interlock_studies unit/wheel/test_wong_reece.cpp unit/wheel/test_rig.cpp unit/wheel/test_series_stats.cpp)
-target_compile_definitions(test_wheel PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-interlock_test(test_studies unit interlock_studies unit/studies/test_measured.cpp unit/studies/test_diagnose.cpp)
+interlock_test(test_wheel unit interlock_wheel unit/wheel/test_wong_reece.cpp unit/wheel/test_rig.cpp unit/wheel/test_series_stats.cpp)
+# The shipped soil files (wheel/soils/) are read through studies/config/soil_file (yaml-cpp lives
+# in studies/), so their tests are studies' tests.
+interlock_test(test_studies unit interlock_studies unit/studies/test_measured.cpp unit/studies/test_diagnose.cpp
+               unit/studies/test_results_json.cpp unit/studies/test_shipped_soils.cpp)
+target_compile_definitions(test_studies PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 interlock_test(test_narrowphase_validation validation interlock_studies validation/test_narrowphase_scorecard.cpp)
 interlock_test(test_chung_ooi validation interlock_integrate validation/test_chung_ooi.cpp)
 interlock_test(test_dynamics validation interlock_bed validation/test_dynamics.cpp)

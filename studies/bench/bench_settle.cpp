@@ -6,28 +6,11 @@
 #include <nlohmann/json.hpp>
 
 #include "shapes/util/resources.hpp"
+#include "studies/io/results_json.hpp"
 
 namespace interlock::studies {
 
-std::string SettleBenchResult::json() const {
-  nlohmann::json j = {{"benchmark", "settle"},
-                      {"shape", shape},
-                      {"particles", particles},
-                      {"steps", steps},
-                      {"threads", threads},
-                      {"dt_s", dt_s},
-                      {"setup_s", setup_s},
-                      {"wall_s", wall_s},
-                      {"particle_steps_per_s", particle_steps_per_s},
-                      {"dense_particle_steps_per_s", dense_particle_steps_per_s},
-                      {"contacts_per_particle", contacts_per_particle},
-                      {"peak_rss_mb", peak_rss_mb},
-                      {"state_hash", state_hash},
-                      {"profile_s", {{"integrate", profile.integrate}, {"neighbours", profile.neighbours},
-                                     {"pairs", profile.pairs}, {"particles", profile.particles},
-                                     {"serial", profile.serial}, {"guard", profile.guard}}}};
-  return j.dump();
-}
+std::string SettleBenchResult::json() const { return nlohmann::json(*this).dump(); }
 
 SettleBenchResult runSettleBench(const scenes::SettleBoxParams& p, int steps) {
   using clk = std::chrono::steady_clock;

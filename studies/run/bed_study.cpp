@@ -15,6 +15,7 @@
 #include "bed/picture.hpp"
 #include "shapes/util/clock.hpp"
 #include "shapes/util/files.hpp"
+#include "studies/io/results_json.hpp"
 #include "studies/plots/run_plot.hpp"
 
 namespace interlock::studies {
@@ -64,44 +65,17 @@ json specToJson(const bed::BedSpec& s) {
   return j;
 }
 
-json reportToJson(const bed::BedReport& r) {
-  json layers = json::array();
-  for (const auto& L : r.layers)
-    layers.push_back({{"layer", L.layer},
-                      {"grains", L.grains},
-                      {"loose_packing", L.loose_packing},
-                      {"friction", L.friction},
-                      {"packing", L.packing},
-                      {"window_z_m", {L.z_lo_m, L.z_hi_m}},
-                      {"trials", L.trials},
-                      {"reached", L.reached},
-                      {"note", L.note}});
-  return json{{"reached", r.reached},
-              {"packing", r.packing},
-              {"surface_mean_m", r.surface_mean_m},
-              {"surface_std_m", r.surface_std_m},
-              {"coordination", r.coordination},
-              {"grains", r.grains},
-              {"d_mean_m", r.d_mean_m},
-              {"wall_s", r.wall_s},
-              {"simulated_s", r.simulated_s},
-              {"steps", r.steps},
-              {"peak_rss_mb", r.peak_rss_mb},
-              {"layers", layers}};
-}
-
 std::string fmt(const char* f, double v) {
   char b[64];
   std::snprintf(b, sizeof b, f, v);
   return b;
 }
 
-
 }  // namespace
 
 std::string bedSpecJson(const bed::BedSpec& s) { return specToJson(s).dump(2); }
 std::string bedReportJson(const bed::BedSpec& s, const bed::BedReport& r) {
-  return json{{"spec", specToJson(s)}, {"report", reportToJson(r)}}.dump(2);
+  return json{{"spec", specToJson(s)}, {"report", r}}.dump(2);
 }
 
 bed::Progress stderrProgress(int layers) {

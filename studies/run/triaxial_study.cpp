@@ -12,6 +12,7 @@
 #include "bed/bedfile.hpp"
 #include "shapes/util/clock.hpp"
 #include "shapes/util/files.hpp"
+#include "studies/io/results_json.hpp"
 #include "studies/plots/run_plot.hpp"
 #include "studies/run/bed_study.hpp"
 
@@ -47,35 +48,6 @@ json specJson(const bed::TriaxialSpec& s) {
               {"threads", s.threads}};
 }
 
-json resultJson(const bed::TriaxialResult& r) {
-  return json{{"shape", r.shape},
-              {"grains", r.grains},
-              {"d_m", r.d_m},
-              {"dt_s", r.dt_s},
-              {"strain_rate_per_s", r.strain_rate_per_s},
-              {"inertial_number", r.inertial_number},
-              {"settled_packing", r.settled_packing},
-              {"initial_packing", r.initial_packing},
-              {"initial_coordination", r.initial_coordination},
-              {"initial_size_m", {r.initial_size_m.x(), r.initial_size_m.y(), r.initial_size_m.z()}},
-              {"iso_reached", r.iso_reached},
-              {"iso_stress_error", r.iso_stress_error},
-              {"sigma3_max_deviation", r.sigma3_max_deviation},
-              {"peak_phi_deg", r.peak_phi_deg},
-              {"peak_stress_ratio", r.peak_stress_ratio},
-              {"peak_strain", r.peak_strain},
-              {"residual_phi_deg", r.residual_phi_deg},
-              {"residual_stress_ratio", r.residual_stress_ratio},
-              {"max_dilatancy_rate", r.max_dilatancy_rate},
-              {"max_dilatancy_deg", r.max_dilatancy_deg},
-              {"strain_at_max_dilatancy", r.strain_at_max_dilatancy},
-              {"steps", r.steps},
-              {"simulated_s", r.simulated_s},
-              {"prep_wall_s", r.prep_wall_s},
-              {"iso_wall_s", r.iso_wall_s},
-              {"shear_wall_s", r.shear_wall_s},
-              {"wall_s", r.wall_s}};
-}
 }  // namespace
 
 bed::TriaxialSpec presetTriaxial(const std::string& name) {
@@ -124,7 +96,7 @@ int runTriaxialStudy(const bed::TriaxialSpec& base, const std::vector<bed::Grain
       csv << r.shape << "," << c.axial_strain << "," << c.volumetric_strain << "," << c.sigma1_Pa << "," << c.sigma3_Pa
           << "," << c.sigma_x_Pa << "," << c.sigma_y_Pa << "," << c.stress_ratio << "," << c.phi_deg << ","
           << c.coordination << "," << c.time_s << "\n";
-    per.push_back(json{{"spec", specJson(s)}, {"result", resultJson(r)}});
+    per.push_back(json{{"spec", specJson(s)}, {"result", r}});
     results.push_back(r);
     util::writeFileAtomic(out + "/curves.csv", csv.str());  // partial results survive a later failure
     util::writeFileAtomic(out + "/results.json", per.dump(2) + "\n");

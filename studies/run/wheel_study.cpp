@@ -15,6 +15,7 @@
 #include "shapes/util/clock.hpp"
 #include "shapes/util/files.hpp"
 #include "shapes/util/resources.hpp"
+#include "studies/io/results_json.hpp"
 #include "studies/plots/run_plot.hpp"
 #include "studies/run/bed_study.hpp"
 #include "studies/io/json_file.hpp"
@@ -44,25 +45,18 @@ CaseResult readCaseSummary(const std::string& dir) {
   const std::string p = dir + "/summary.json";
   const json j = readJsonFile(p, "cannot open the case summary", "; delete the case folder to rerun it");
   CaseResult r;
-  auto& S = r.summary;
   try {
-    S.slip = j.at("slip"), S.slip_measured = j.value("slip_measured", S.slip), S.omega_rad_s = j.at("omega_rad_s");
-    S.load_N = j.at("load_N"), S.dp_N = j.at("dp_N"), S.dp_se_N = j.at("dp_se_N");
-    S.sinkage_m = j.at("sinkage_m"), S.sinkage_se_m = j.at("sinkage_se_m");
-    S.torque_Nm = j.at("torque_Nm"), S.torque_se_Nm = j.value("torque_se_Nm", 0.0);
-    S.fz_N = j.at("fz_N"), S.fz_se_N = j.value("fz_se_N", 0.0);
-    S.steady = j.at("steady"), S.steady_note = j.value("steady_note", "");
-    S.sinkage_rate_m_s = j.value("sinkage_rate_m_s", 0.0), S.dp_rate_N_s = j.value("dp_rate_N_s", 0.0);
-    S.travel_m = j.value("travel_m", 0.0), S.samples = j.value("samples", 0);
-    S.bounce_period_s = j.value("bounce_period_s", 0.0);
-    S.tau_dp_s = j.value("tau_dp_s", 0.0), S.tau_sinkage_s = j.value("tau_sinkage_s", 0.0);
-    S.n_eff_dp = j.value("n_eff_dp", 0.0), S.n_eff_sinkage = j.value("n_eff_sinkage", 0.0);
-    r.wall_s = j.at("wall_s"), r.steps = j.at("steps"), r.grains = j.at("grains"), r.peak_rss_mb = j.at("peak_rss_mb");
+    // The fields a case cannot be scored without; the rest default when missing (older files).
+    for (const char* k : {"slip", "omega_rad_s", "load_N", "dp_N", "dp_se_N", "sinkage_m", "sinkage_se_m", "torque_Nm",
+                          "fz_N", "steady", "wall_s", "steps", "grains", "peak_rss_mb"})
+      if (!j.contains(k))
+        throw std::runtime_error(p + ": the field '" + k + "' is missing; delete the case folder to rerun it");
+    r = j.get<CaseResult>();
   } catch (const json::exception& e) {
     throw std::runtime_error(p + ": a field is missing or mistyped (" + std::string(e.what()) +
                              "); delete the case folder to rerun it");
   }
-  r.slip = S.slip, r.omega_rad_s = S.omega_rad_s, r.dir = dir;
+  r.dir = dir;
   return r;
 }
 
@@ -100,41 +94,12 @@ std::string ensureBed(const WheelRunConfig& c, bool resume) {
 }
 
 std::string caseJson(const CaseResult& r, const WheelRunConfig& c) {
-  const auto& S = r.summary;
-  return json{{"slip", S.slip},
-              {"slip_measured", S.slip_measured},
-              {"omega_rad_s", S.omega_rad_s},
-              {"v_m_s", S.v_m_s},
-              {"load_N", S.load_N},
-              {"dp_N", S.dp_N},
-              {"dp_se_N", S.dp_se_N},
-              {"sinkage_m", S.sinkage_m},
-              {"sinkage_se_m", S.sinkage_se_m},
-              {"torque_Nm", S.torque_Nm},
-              {"torque_se_Nm", S.torque_se_Nm},
-              {"fz_N", S.fz_N},
-              {"fz_se_N", S.fz_se_N},
-              {"steady", S.steady},
-              {"steady_note", S.steady_note},
-              {"sinkage_rate_m_s", S.sinkage_rate_m_s},
-              {"dp_rate_N_s", S.dp_rate_N_s},
-              {"window_s", {S.window_t0_s, S.window_t1_s}},
-              {"bounce_period_s", S.bounce_period_s},
-              {"tau_dp_s", S.tau_dp_s},
-              {"tau_sinkage_s", S.tau_sinkage_s},
-              {"n_eff_dp", S.n_eff_dp},
-              {"n_eff_sinkage", S.n_eff_sinkage},
-              {"travel_m", S.travel_m},
-              {"samples", S.samples},
-              {"grains", r.grains},
-              {"steps", r.steps},
-              {"wall_s", r.wall_s},
-              {"peak_rss_mb", r.peak_rss_mb},
-              {"config", c.source},
-              {"conventions",
-               "DP = x-force of the soil on the wheel (> 0 pulls forward); torque = motor torque about the axle; "
-               "sinkage = undisturbed surface (bed height map) minus the wheel's lowest point; slip from the rim radius"}}
-      .dump(2);
+  json j = r;
+  j["config"] = c.source;
+  j["conventions"] =
+      "DP = x-force of the soil on the wheel (> 0 pulls forward); torque = motor torque about the axle; "
+      "sinkage = undisturbed surface (bed height map) minus the wheel's lowest point; slip from the rim radius";
+  return j.dump(2);
 }
 
 CaseResult runWheelCase(const WheelRunConfig& c, const std::string& bed_path, double slip, double omega,

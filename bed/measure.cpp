@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "shapes/grain.hpp"
+
 namespace interlock::bed {
 
 namespace {
@@ -12,20 +14,7 @@ const AnyShape& shapeOf(const World& w, int i) { return w.shape(w.state().shape[
 }  // namespace
 
 double grainVolume(const World& w, int i) {
-  const AnyShape& sh = shapeOf(w, i);
-  switch (sh.kind()) {
-    case ShapeKind::Sphere: {
-      const double r = std::get<Sphere>(sh.v).radius_m;
-      return 4.0 / 3.0 * M_PI * r * r * r;
-    }
-    case ShapeKind::TriSphere: return std::get<TriSphere>(sh.v).volume();
-    case ShapeKind::Polyhedron: return std::get<ConvexPolyhedron>(sh.v).volume();
-    case ShapeKind::Ellipsoid: return std::get<Ellipsoid>(sh.v).volume();
-    case ShapeKind::Plane:
-    case ShapeKind::Triangle:
-    case ShapeKind::Count: break;
-  }
-  return 0;  // walls hold no grain volume
+  return visitGrain(shapeOf(w, i), 0.0, [](const auto& g) { return g.volume(); });  // walls hold no grain volume
 }
 
 double grainEquivalentDiameter(const World& w, int i) {
@@ -34,104 +23,19 @@ double grainEquivalentDiameter(const World& w, int i) {
 
 bool grainContains(const World& w, int i, const Vec3& p_W) {
   const auto& s = w.state();
-  const AnyShape& sh = shapeOf(w, i);
-  const Vec3 d = p_W - s.x[i];
-  switch (sh.kind()) {
-    case ShapeKind::Sphere: {
-      const double r = std::get<Sphere>(sh.v).radius_m;
-      return d.squaredNorm() <= r * r;
-    }
-    case ShapeKind::TriSphere: {
-      const auto& t = std::get<TriSphere>(sh.v);
-      const Vec3 pB = s.q[i].conjugate() * d;
-      const double r2 = t.subRadius() * t.subRadius();
-      for (int k = 0; k < 3; ++k)
-        if ((pB - t.subCentre(k)).squaredNorm() <= r2) return true;
-      return false;
-    }
-    case ShapeKind::Polyhedron:
-      return std::get<ConvexPolyhedron>(sh.v).contains(s.q[i].conjugate() * d);
-    case ShapeKind::Ellipsoid: return std::get<Ellipsoid>(sh.v).contains(s.q[i].conjugate() * d);
-    case ShapeKind::Plane:
-    case ShapeKind::Triangle:
-    case ShapeKind::Count: break;
-  }
-  return false;
+  const Vec3 d_W = p_W - s.x[i];
+  return visitGrain(shapeOf(w, i), false, [&](const auto& g) { return holds(g, d_W, s.q[i]); });
 }
 
 double grainTop(const World& w, int i) {
   const auto& s = w.state();
-  const AnyShape& sh = shapeOf(w, i);
-  switch (sh.kind()) {
-    case ShapeKind::Sphere: return s.x[i].z() + std::get<Sphere>(sh.v).radius_m;
-    case ShapeKind::TriSphere: {
-      const auto& t = std::get<TriSphere>(sh.v);
-      double top = -std::numeric_limits<double>::infinity();
-      for (int k = 0; k < 3; ++k) top = std::max(top, (s.q[i] * t.subCentre(k)).z());
-      return s.x[i].z() + top + t.subRadius();
-    }
-    case ShapeKind::Polyhedron: {
-      const auto& P = std::get<ConvexPolyhedron>(sh.v);
-      const Vec3 up_B = s.q[i].conjugate() * Vec3::UnitZ();
-      return s.x[i].z() + up_B.dot(P.support(up_B));
-    }
-    case ShapeKind::Ellipsoid: {
-      const auto& E = std::get<Ellipsoid>(sh.v);
-      const Vec3 up_B = s.q[i].conjugate() * Vec3::UnitZ();
-      return s.x[i].z() + up_B.dot(E.support(up_B));
-    }
-    case ShapeKind::Plane:
-    case ShapeKind::Triangle:
-    case ShapeKind::Count: break;
-  }
-  return s.x[i].z();
+  return visitGrain(shapeOf(w, i), s.x[i].z(), [&](const auto& g) { return topZ(g, s.x[i], s.q[i]); });
 }
 
 double grainTopAt(const World& w, int i, double x, double y) {
   const auto& s = w.state();
-  const AnyShape& sh = shapeOf(w, i);
-  constexpr double kMiss = -std::numeric_limits<double>::infinity();
-  auto cap = [&](const Vec3& c, double r) {
-    const double rho2 = (x - c.x()) * (x - c.x()) + (y - c.y()) * (y - c.y());
-    return rho2 <= r * r ? c.z() + std::sqrt(r * r - rho2) : kMiss;
-  };
-  switch (sh.kind()) {
-    case ShapeKind::Sphere: return cap(s.x[i], std::get<Sphere>(sh.v).radius_m);
-    case ShapeKind::TriSphere: {
-      const auto& t = std::get<TriSphere>(sh.v);
-      double top = kMiss;
-      for (int k = 0; k < 3; ++k) top = std::max(top, cap(s.x[i] + s.q[i] * t.subCentre(k), t.subRadius()));
-      return top;
-    }
-    case ShapeKind::Polyhedron: {
-      // Line p(t) = (x, y, t) in the body frame: clip t against every face half-space.
-      const auto& P = std::get<ConvexPolyhedron>(sh.v);
-      const Quat qi = s.q[i].conjugate();
-      const Vec3 p0 = qi * (Vec3(x, y, 0) - s.x[i]), u = qi * Vec3::UnitZ();
-      double tlo = -std::numeric_limits<double>::infinity(), thi = std::numeric_limits<double>::infinity();
-      for (int f = 0; f < P.numFaces(); ++f) {
-        const double a = P.faceNormals()[f].dot(u), b = P.faceOffsets()[f] - P.faceNormals()[f].dot(p0);
-        if (std::abs(a) < 1e-15) {
-          if (b < 0) return kMiss;
-        } else if (a > 0) {
-          thi = std::min(thi, b / a);
-        } else {
-          tlo = std::max(tlo, b / a);
-        }
-      }
-      return tlo <= thi ? thi : kMiss;
-    }
-    case ShapeKind::Ellipsoid: {
-      // The same vertical line in the body frame; its exit parameter is the world height.
-      const Quat qi = s.q[i].conjugate();
-      double t = 0;
-      return std::get<Ellipsoid>(sh.v).lineExit(qi * (Vec3(x, y, 0) - s.x[i]), qi * Vec3::UnitZ(), t) ? t : kMiss;
-    }
-    case ShapeKind::Plane:
-    case ShapeKind::Triangle:
-    case ShapeKind::Count: break;
-  }
-  return kMiss;
+  return visitGrain(shapeOf(w, i), -std::numeric_limits<double>::infinity(),
+                    [&](const auto& g) { return topZAt(g, s.x[i], s.q[i], x, y); });
 }
 
 double packingByCentres(const World& w, const Box3& win) {

@@ -7,6 +7,7 @@
 
 #include "bed/bedfile.hpp"
 #include "bed/measure.hpp"
+#include "shapes/grain.hpp"
 #include "shapes/util/files.hpp"
 
 namespace interlock::bed {
@@ -171,62 +172,17 @@ std::vector<std::string> writeVtk(const std::string& prefix, const World& w) {
   const auto force = w.contactForceMagnitudes();
   std::ostringstream sp, ph, wl;
   sp.precision(9), ph.precision(9), wl.precision(9);
-  // spheres and tri-sphere sub-spheres
-  struct P {
-    Vec3 x;
-    double r;
-    int id;
-  };
-  std::vector<P> pts;
-  std::vector<Vec3> verts;
-  std::vector<std::vector<int>> polys;
-  std::vector<int> poly_id;
-  for (int i = 0; i < static_cast<int>(s.size()); ++i) {
-    const AnyShape& sh = w.shape(s.shape[i]);
-    switch (sh.kind()) {
-      case ShapeKind::Sphere: pts.push_back({s.x[i], std::get<Sphere>(sh.v).radius_m, i}); break;
-      case ShapeKind::TriSphere: {
-        const auto& t = std::get<TriSphere>(sh.v);
-        for (int k = 0; k < 3; ++k) pts.push_back({s.x[i] + s.q[i] * t.subCentre(k), t.subRadius(), i});
-        break;
-      }
-      case ShapeKind::Polyhedron: {
-        const auto& P = std::get<ConvexPolyhedron>(sh.v);
-        const int base = static_cast<int>(verts.size());
-        for (const auto& v : P.vertices()) verts.push_back(s.x[i] + s.q[i] * v);
-        for (int f = 0; f < P.numFaces(); ++f) {
-          std::vector<int> fv;
-          for (int v : P.faceVertices(f)) fv.push_back(base + v);
-          polys.push_back(fv);
-          poly_id.push_back(i);
-        }
-        break;
-      }
-      case ShapeKind::Ellipsoid: {
-        // A latitude-longitude mesh of the surface (12 x 6 quads, triangles at the poles).
-        const Vec3& ax = std::get<Ellipsoid>(sh.v).semi_axes_m;
-        const int nu = 12, nv = 6, base = static_cast<int>(verts.size());
-        auto at = [&](double th, double ph) {
-          return Vec3(s.x[i] + s.q[i] * ax.cwiseProduct(Vec3(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th))));
-        };
-        verts.push_back(at(0, 0));
-        for (int a = 1; a < nv; ++a)
-          for (int b = 0; b < nu; ++b) verts.push_back(at(M_PI * a / nv, 2 * M_PI * b / nu));
-        verts.push_back(at(M_PI, 0));
-        auto ring = [&](int a, int b) { return base + 1 + (a - 1) * nu + (b % nu); };
-        for (int b = 0; b < nu; ++b) {
-          polys.push_back({base, ring(1, b), ring(1, b + 1)});
-          for (int a = 1; a + 1 < nv; ++a) polys.push_back({ring(a, b), ring(a + 1, b), ring(a + 1, b + 1), ring(a, b + 1)});
-          polys.push_back({ring(nv - 1, b), base + 1 + (nv - 1) * nu, ring(nv - 1, b + 1)});
-        }
-        poly_id.insert(poly_id.end(), nu * nv, i);
-        break;
-      }
-      case ShapeKind::Plane:
-      case ShapeKind::Triangle:
-      case ShapeKind::Count: break;  // walls are drawn separately
-    }
-  }
+  // Spheres and tri-sphere sub-spheres as points with a radius; polyhedra and ellipsoids as polygons.
+  Surface surf;
+  for (int i = 0; i < static_cast<int>(s.size()); ++i)
+    visitGrain(w.shape(s.shape[i]), 0, [&](const auto& g) {  // walls are drawn separately
+      drawGrain(g, s.x[i], s.q[i], i, surf);
+      return 0;
+    });
+  const auto& pts = surf.balls;
+  const auto& verts = surf.vertices_m;
+  const auto& polys = surf.faces;
+  const auto& poly_id = surf.face_grain;
   std::vector<std::string> files;
   auto header = [](std::ostringstream& o, const char* title) {
     o << "# vtk DataFile Version 3.0\n" << title << "\nASCII\nDATASET POLYDATA\n";
@@ -234,20 +190,20 @@ std::vector<std::string> writeVtk(const std::string& prefix, const World& w) {
   if (!pts.empty()) {
     header(sp, "interlock grains (spheres and tri-sphere sub-spheres)");
     sp << "POINTS " << pts.size() << " double\n";
-    for (const auto& p : pts) sp << p.x.x() << ' ' << p.x.y() << ' ' << p.x.z() << '\n';
+    for (const auto& p : pts) sp << p.centre_m.x() << ' ' << p.centre_m.y() << ' ' << p.centre_m.z() << '\n';
     sp << "VERTICES " << pts.size() << ' ' << 2 * pts.size() << '\n';
     for (size_t k = 0; k < pts.size(); ++k) sp << "1 " << k << '\n';
     sp << "POINT_DATA " << pts.size() << "\nSCALARS radius double 1\nLOOKUP_TABLE default\n";
-    for (const auto& p : pts) sp << p.r << '\n';
+    for (const auto& p : pts) sp << p.radius_m << '\n';
     sp << "SCALARS particle int 1\nLOOKUP_TABLE default\n";
-    for (const auto& p : pts) sp << p.id << '\n';
+    for (const auto& p : pts) sp << p.grain << '\n';
     sp << "SCALARS speed double 1\nLOOKUP_TABLE default\n";
-    for (const auto& p : pts) sp << s.v[p.id].norm() << '\n';
+    for (const auto& p : pts) sp << s.v[p.grain].norm() << '\n';
     sp << "SCALARS contact_force double 1\nLOOKUP_TABLE default\n";
-    for (const auto& p : pts) sp << force[p.id] << '\n';
+    for (const auto& p : pts) sp << force[p.grain] << '\n';
     sp << "SCALARS orientation double 4\nLOOKUP_TABLE default\n";
     for (const auto& p : pts) {
-      const Quat& q = s.q[p.id];
+      const Quat& q = s.q[p.grain];
       sp << q.w() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z() << '\n';
     }
     files.push_back(prefix + "_spheres.vtk");

@@ -11,6 +11,7 @@
 
 #include "bed/bedfile.hpp"
 #include "bed/measure.hpp"
+#include "shapes/grain.hpp"
 #include "shapes/util/binio.hpp"
 #include "shapes/util/clock.hpp"
 #include "shapes/util/files.hpp"
@@ -155,18 +156,8 @@ std::unique_ptr<World> makeBedBox(const BedSpec& spec) {
   // Time step from the smallest Hertz radius among the shapes (not only those present yet).
   double rh = std::numeric_limits<double>::infinity();
   for (int k = 0; k < w->numShapes(); ++k) {
-    const AnyShape& sh = w->shape(k);
-    switch (sh.kind()) {
-      case ShapeKind::Sphere: rh = std::min(rh, std::get<Sphere>(sh.v).radius_m); break;
-      case ShapeKind::TriSphere: rh = std::min(rh, std::get<TriSphere>(sh.v).subRadius()); break;
-      case ShapeKind::Polyhedron: rh = std::min(rh, std::get<ConvexPolyhedron>(sh.v).volumeEquivalentRadius()); break;
-      // The smallest semi-axis, not the Hertz radius: a slender grain turns about its long axis
-      // with little inertia, so its contacts ring faster than a sphere's of the same volume.
-      case ShapeKind::Ellipsoid: rh = std::min(rh, std::get<Ellipsoid>(sh.v).semi_axes_m.minCoeff()); break;
-      case ShapeKind::Plane:
-      case ShapeKind::Triangle:
-      case ShapeKind::Count: break;  // walls (the box) set no grain time scale
-    }
+    // Walls (the box) set no grain time scale.
+    rh = std::min(rh, visitGrain(w->shape(k), rh, [](const auto& g) { return timeStepRadius(g); }));
   }
   const auto m = soil(spec, spec.settle_friction);
   w->setTimeStep(spec.dt_safety * laws::rayleighTime(rh, m.density_kgm3, m.shearModulus(), m.nu));

@@ -11,6 +11,7 @@
 
 #include "contact/analytic.hpp"
 #include "integrate/rotation.hpp"
+#include "shapes/grain.hpp"
 
 namespace interlock {
 
@@ -129,39 +130,14 @@ int World::addParticle(int shape, int material, const Pose& X, const Vec3& v, co
     throw std::invalid_argument("addParticle: unknown material index " + std::to_string(material));
   const AnyShape& sh = shapes_[shape];
   const double rho = materials_[material].density_kgm3;
+  if (!isGrainKind(sh.kind())) throw std::invalid_argument("addParticle: walls are added with addPlane/addMesh");
   MassProperties mp;
-  double hertz_r;
-  switch (sh.kind()) {
-    case ShapeKind::Sphere: {
-      const auto& s = std::get<Sphere>(sh.v);
-      mp = s.massProperties(rho);
-      hertz_r = s.radius_m;
-      break;
-    }
-    case ShapeKind::TriSphere: {
-      const auto& s = std::get<TriSphere>(sh.v);
-      mp = s.massProperties(rho);
-      hertz_r = s.subRadius();  // each sub-contact is a sphere contact
-      break;
-    }
-    case ShapeKind::Polyhedron: {
-      const auto& s = std::get<ConvexPolyhedron>(sh.v);
-      mp = s.massProperties(rho);
-      hertz_r = s.volumeEquivalentRadius();  // EDEM-style polyhedral Hertz radius
-      break;
-    }
-    case ShapeKind::Ellipsoid: {
-      const auto& s = std::get<Ellipsoid>(sh.v);
-      mp = s.massProperties(rho);
-      // The volume-equivalent radius, as for polyhedra: one radius per grain, not the local
-      // curvature at the contact point (which would differ by up to the aspect ratio squared).
-      hertz_r = s.volumeEquivalentRadius();
-      break;
-    }
-    case ShapeKind::Plane:
-    case ShapeKind::Triangle:
-    case ShapeKind::Count: throw std::invalid_argument("addParticle: walls are added with addPlane/addMesh");
-  }
+  double hertz_r = 0;
+  visitGrain(sh, 0, [&](const auto& g) {
+    mp = g.massProperties(rho);
+    hertz_r = hertzRadius(g);
+    return 0;
+  });
   s_.x.push_back(X.position_m);
   s_.q.push_back(X.orientation.normalized());
   s_.v.push_back(v);
@@ -830,20 +806,12 @@ void World::save(binio::Writer& w) const {
   // shapes
   w.pod<std::uint64_t>(shapes_.size());
   for (const auto& sh : shapes_) {
+    if (!isGrainKind(sh.kind())) throw std::logic_error("save: walls are not particle shapes");
     w.pod(static_cast<int>(sh.kind()));
-    switch (sh.kind()) {
-      case ShapeKind::Sphere: w.pod(std::get<Sphere>(sh.v).radius_m); break;
-      case ShapeKind::TriSphere: {
-        const auto& t = std::get<TriSphere>(sh.v);
-        w.pod(t.subRadius()), w.pod(t.spacing());
-        break;
-      }
-      case ShapeKind::Polyhedron: std::get<ConvexPolyhedron>(sh.v).serialize(w); break;
-      case ShapeKind::Ellipsoid: w.vec3(std::get<Ellipsoid>(sh.v).semi_axes_m); break;
-      case ShapeKind::Plane:
-      case ShapeKind::Triangle:
-      case ShapeKind::Count: throw std::logic_error("save: walls are not particle shapes");
-    }
+    visitGrain(sh, 0, [&](const auto& g) {
+      saveGrain(g, w);
+      return 0;
+    });
   }
   w.pod<std::uint64_t>(materials_.size());
   for (const auto& m : materials_) writeMaterial(w, m);
@@ -907,30 +875,7 @@ std::unique_ptr<World> World::load(binio::Reader& r, int threads) {
     const int kind = r.pod<int>();
     if (kind < 0 || kind >= kShapeKinds || !isGrainKind(static_cast<ShapeKind>(kind)))
       r.fail("unknown shape kind " + std::to_string(kind));
-    switch (static_cast<ShapeKind>(kind)) {
-      case ShapeKind::Sphere: {
-        const double rad = r.pod<double>();
-        if (!(rad > 0)) r.fail("sphere radius is not positive");
-        W->addShape(Sphere(rad));
-        break;
-      }
-      case ShapeKind::TriSphere: {
-        const double sr = r.pod<double>(), sp = r.pod<double>();
-        if (!(sr > 0 && sp > 0)) r.fail("tri-sphere radius or spacing is not positive");
-        W->addShape(TriSphere(sr, sp));
-        break;
-      }
-      case ShapeKind::Polyhedron: W->addShape(ConvexPolyhedron::deserialize(r)); break;
-      case ShapeKind::Ellipsoid: {
-        const Vec3 s = r.vec3();
-        if (!(s.minCoeff() > 0) || !s.allFinite()) r.fail("ellipsoid semi-axes are not positive");
-        W->addShape(Ellipsoid(s));
-        break;
-      }
-      case ShapeKind::Plane:
-      case ShapeKind::Triangle:
-      case ShapeKind::Count: r.fail("unknown shape kind " + std::to_string(kind));
-    }
+    W->addShape(loadGrain(static_cast<ShapeKind>(kind), r));
   }
   r.section("materials");
   const auto nmat = r.pod<std::uint64_t>();

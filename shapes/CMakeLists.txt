@@ -4,6 +4,7 @@ add_library(interlock_util util/files.cpp util/clock.cpp util/resources.cpp)
 target_include_directories(interlock_util PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(interlock_util PUBLIC Eigen3::Eigen)
 
-add_library(interlock_shapes sphere.cpp ellipsoid.cpp sphere_union.cpp trisphere.cpp polyhedron.cpp shape.cpp hull2d.cpp stl.cpp)
+add_library(interlock_shapes sphere.cpp ellipsoid.cpp sphere_union.cpp trisphere.cpp polyhedron.cpp shape.cpp grain.cpp hull2d.cpp
+            stl.cpp)
 target_include_directories(interlock_shapes PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(interlock_shapes PUBLIC interlock_util Eigen3::Eigen PRIVATE CGAL::CGAL)

@@ -7,8 +7,9 @@
 /// `default:`, so a new kind that some switch forgets is a compile error there; kShapeKindNames
 /// and AnyShape's variant are held to the enum's length by static_asserts. Adding a shape: its
 /// value type here (support, bounding radius, exact mass properties), its kind, name and
-/// variant alternative below, then whatever the compiler and the pair table's completeness test
-/// (tests/unit/contact/test_pair_table.cpp) ask for.
+/// variant alternative below, its overloads in grain.hpp (what a placed grain answers: radii,
+/// containment, top, drawing, save/load), its narrowphase registration, then whatever the
+/// compiler and the pair table's completeness test (tests/unit/contact/test_pair_table.cpp) ask for.
 #include <array>
 #include <string>
 

@@ -12,7 +12,7 @@ function(interlock_test name label layer)
 endfunction()
 
 interlock_test(test_shapes unit interlock_shapes unit/shapes/test_sphere_trisphere.cpp unit/shapes/test_polyhedron.cpp
-               unit/shapes/test_ellipsoid.cpp)
+               unit/shapes/test_ellipsoid.cpp unit/shapes/test_grain.cpp)
 interlock_test(test_contact unit interlock_contact unit/contact/test_pair_table.cpp unit/contact/test_analytic.cpp
                unit/contact/test_mesh.cpp unit/contact/test_laws.cpp unit/contact/test_interaction.cpp
                unit/contact/test_ellipsoid_contact.cpp)

@@ -14,6 +14,7 @@
 
 #include "bed/triaxial.hpp"
 #include "shapes/util/clock.hpp"
+#include "shapes/util/text.hpp"
 #include "studies/diagnose/diagnose.hpp"
 #include "studies/sweep/farm.hpp"
 
@@ -34,11 +35,7 @@ inline std::string num(double v) {
   std::snprintf(b, sizeof b, "%.4g", v);
   return b;
 }
-inline std::string fmt(const char* f, double a) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, a);
-  return b;
-}
+using util::fmt;
 inline constexpr const char* kRegimes[3] = {"low", "intermediate", "high"};
 
 /// The measured value and spread at a slip (the caller checked it exists).

@@ -15,12 +15,14 @@
 #include "bed/picture.hpp"
 #include "shapes/util/clock.hpp"
 #include "shapes/util/files.hpp"
+#include "shapes/util/text.hpp"
 #include "studies/io/results_json.hpp"
 #include "studies/plots/run_plot.hpp"
 
 namespace interlock::studies {
 
 using nlohmann::json;
+using util::fmt;
 
 namespace {
 json specToJson(const bed::BedSpec& s) {
@@ -63,12 +65,6 @@ json specToJson(const bed::BedSpec& s) {
   if (s.grain.kind == bed::GrainKind::Ellipsoid)
     j["grain"]["ellipsoid"] = {{"elongation", s.grain.ellipsoid_elongation}, {"flatness", s.grain.ellipsoid_flatness}};
   return j;
-}
-
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
 }
 
 }  // namespace

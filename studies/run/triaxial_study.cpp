@@ -12,6 +12,7 @@
 #include "bed/bedfile.hpp"
 #include "shapes/util/clock.hpp"
 #include "shapes/util/files.hpp"
+#include "shapes/util/text.hpp"
 #include "studies/io/results_json.hpp"
 #include "studies/plots/run_plot.hpp"
 #include "studies/run/bed_study.hpp"
@@ -19,14 +20,9 @@
 namespace interlock::studies {
 
 using nlohmann::json;
+using util::fmt;
 
 namespace {
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
-
 json specJson(const bed::TriaxialSpec& s) {
   return json{{"name", s.name},
               {"shape", bed::grainKindName(s.grain.kind)},

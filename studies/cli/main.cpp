@@ -21,7 +21,7 @@
 #include "studies/calibrate/calibrate.hpp"
 #include "studies/diagnose/diagnose.hpp"
 #include "studies/config/yaml_check.hpp"
-#include "studies/bench/scorecard.hpp"
+#include "studies/bench/scorecard_json.hpp"
 #include "studies/table/table.hpp"
 #include "studies/run/triaxial_study.hpp"
 
@@ -282,7 +282,7 @@ int main(int argc, char** argv) {
   };
   try {
     if (*sc) {
-      studies::ScorecardConfig cfg;
+      ScorecardConfig cfg;
       cfg.pairs_per_type = pairs;
       cfg.seed = seed;
       std::cout << "interlock narrowphase scorecard: " << pairs
@@ -290,8 +290,8 @@ int main(int argc, char** argv) {
                    "most within 2 % of touching) + hard cases\n"
                 << "reference: separating axes (polytopes), closed forms (spheres); default "
                    "backend: " << backendName(kDefaultBackend) << "\n\n";
-      const auto rows = studies::runScorecard(cfg);
-      studies::printScorecard(rows, std::cout);
+      const auto rows = runScorecard(cfg);
+      printScorecard(rows, std::cout);
       if (!json_out.empty()) {
         std::ofstream f(json_out);
         if (!f) throw std::runtime_error(json_out + ": cannot write the JSON output");

@@ -7,17 +7,17 @@
 
 #include <iostream>
 
-#include "studies/bench/scorecard.hpp"
+#include "contact/scorecard.hpp"
 
 using namespace interlock;
 
 TEST(NarrowphaseScorecard, DefaultBackendIsExactOnPolytopePairs) {
-  studies::ScorecardConfig cfg;
+  ScorecardConfig cfg;
   cfg.pairs_per_type = 2000;
   cfg.seed = 2026;
   cfg.backends = {kDefaultBackend};
   cfg.types = {scenes::PairType::PolyPoly, scenes::PairType::PolyTriangle};
-  const auto rows = studies::runScorecard(cfg);
+  const auto rows = runScorecard(cfg);
   ASSERT_EQ(rows.size(), 2u);
   for (const auto& r : rows) {
     EXPECT_GE(r.pairs, 2000) << r.pair_type;
@@ -32,23 +32,23 @@ TEST(NarrowphaseScorecard, DefaultBackendIsExactOnPolytopePairs) {
 TEST(NarrowphaseScorecard, RawCoordinatesAreWorseThanTheLocalFrame) {
   // Why the local frame exists: the same libccd solver in raw SI coordinates far from the
   // origin misjudges touching. If this ever passes cleanly, the local-frame cost can be revisited.
-  studies::ScorecardConfig cfg;
+  ScorecardConfig cfg;
   cfg.pairs_per_type = 400;
   cfg.seed = 3;
   cfg.hard_cases = false;
   cfg.backends = {Backend::CcdGjkEpaRaw, kDefaultBackend};
   cfg.types = {scenes::PairType::PolyPoly};
-  const auto rows = studies::runScorecard(cfg);
+  const auto rows = runScorecard(cfg);
   EXPECT_GT(rows[0].wrong_decisions + rows[0].depth_over_tol, 0);
   EXPECT_EQ(rows[1].wrong_decisions + rows[1].depth_over_tol, 0);
 }
 
 TEST(NarrowphaseScorecard, BackendFailuresAreCountedAndSurfaced) {
-  studies::ScorecardConfig cfg;
+  ScorecardConfig cfg;
   cfg.pairs_per_type = 50;
   cfg.backends = allBackends();
   cfg.types = {scenes::PairType::PolyPoly};
-  const auto rows = studies::runScorecard(cfg);
+  const auto rows = runScorecard(cfg);
   ASSERT_EQ(rows.size(), allBackends().size());
   for (const auto& r : rows) {
     EXPECT_EQ(r.pairs, 50 + 10) << r.backend;  // every pair scored, none dropped
@@ -58,19 +58,19 @@ TEST(NarrowphaseScorecard, BackendFailuresAreCountedAndSurfaced) {
 }
 
 TEST(NarrowphaseScorecard, EllipsoidPairsAgreeWithTheDirectMinimumOfTheOverlap) {
-  // Ellipsoids have no exact SAT. Scored against certificates (studies/bench/scorecard.cpp): the
+  // Ellipsoids have no exact SAT. Scored against certificates (contact/scorecard.cpp): the
   // reference is the minimum of the projected overlap over 600+ refined directions (an upper
   // bound on the depth), decisions against an ellipsoid-triangle test that is exact. Without the
   // refinement of EPA's answer (contact/overlap_reference.cpp) 34 of 300 ellipsoid-polyhedron
   // depths were off by more than 1 % (up to 90 %).
-  studies::ScorecardConfig cfg;
+  ScorecardConfig cfg;
   cfg.pairs_per_type = 300;
   cfg.seed = 2027;
   cfg.hard_cases = false;
   cfg.backends = {kDefaultBackend};
   cfg.types = {scenes::PairType::EllipsoidEllipsoid, scenes::PairType::EllipsoidPoly, scenes::PairType::EllipsoidTriangle};
-  const auto rows = studies::runScorecard(cfg);
-  studies::printScorecard(rows, std::cout);
+  const auto rows = runScorecard(cfg);
+  printScorecard(rows, std::cout);
   ASSERT_EQ(rows.size(), 3u);
   // Two smooth bodies: Newton on the sphere reaches the minimum to rounding.
   EXPECT_LT(rows[0].depth_err_max, 1e-9) << rows[0].pair_type;

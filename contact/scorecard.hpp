@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// Narrowphase scorecard: every backend on every pair type against an exact reference
-/// (separating axes for polyhedra and triangles, closed forms for spheres).
+/// (separating axes for polyhedra and triangles, closed forms for spheres, certificates for
+/// ellipsoids). `interlock scorecard` prints it; studies/bench/scorecard_json writes it as JSON.
 #include <cstdint>
 #include <iosfwd>
 #include <string>
@@ -9,7 +10,7 @@
 
 #include "contact/scenes.hpp"
 
-namespace interlock::studies {
+namespace interlock {
 
 struct ScoreRow {
   std::string backend, pair_type;
@@ -35,6 +36,5 @@ struct ScorecardConfig {
 
 std::vector<ScoreRow> runScorecard(const ScorecardConfig& cfg);
 void printScorecard(const std::vector<ScoreRow>& rows, std::ostream& os);
-std::string scorecardJson(const std::vector<ScoreRow>& rows);
 
-}  // namespace interlock::studies
+}  // namespace interlock

@@ -47,8 +47,19 @@ bool depthContradicted(const ConvexBody& A, const ConvexBody& B, const Contact& 
 /// Exact separating-axis query for polyhedra and triangles (Unsupported for spheres).
 Status satConvex(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& hit);
 
+/// Exact SAT for two polyhedra with the edge pairs skipped that provably cannot hold the minimum
+/// (sat_pruned.cpp): the same answer as satConvex at a fraction of the cost. Separated: hit is
+/// false and *sep_W (if given) a separating axis, world, A -> B. guess_W (optional, e.g. last
+/// step's normal) only orders the search: the answer does not depend on it beyond rounding ties.
+Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& hit, Vec3* sep_W,
+                    const Vec3* guess_W = nullptr);
+
 /// Contact point of two overlapping polytopes (polyhedra/triangles) given the A->B normal.
 Vec3 polytopeContactPoint(const ConvexBody& A, const ConvexBody& B, const Vec3& n, double depth);
+/// The same from the two vertex sets in one frame, relative to `origin` (normal in that frame);
+/// L is A's size for the tolerances. Returns origin + the point.
+Vec3 polytopeContactPointOf(const std::vector<Vec3>& VA, const std::vector<Vec3>& VB, const Vec3& n, double depth,
+                            double L, const Vec3& origin);
 
 /// Overlap of the projections of A and B along unit n (A->B): h_A(n) + h_B(-n) [m]. The
 /// penetration depth is the minimum of this over all directions; a backend's normal is a valid

@@ -119,6 +119,29 @@ Status sphereTriangle(const ShapeRef& a, const Pose& Xa, const ShapeRef& b, cons
     out.push(c);
   return Status::Ok;
 }
+// Polyhedron pairs: the exact SAT with pruning (sat_pruned.cpp), after the same exact warm-start
+// early out as the generic path (last step's separating direction or normal).
+Status polyPoly(const ShapeRef& a, const Pose& Xa, const ShapeRef& b, const Pose& Xb,
+                const NarrowphaseOptions& opt, Manifold& out) {
+  if (!opt.analytic) return generic(a, Xa, b, Xb, opt, out);
+  const detail::ConvexBody A(a, Xa), B(b, Xb);
+  if (opt.warm_dir && opt.warm_dir->squaredNorm() > 0 &&
+      detail::projectedOverlap(A, B, opt.warm_dir->normalized()) < 0)
+    return Status::Ok;
+  Contact c;
+  bool hit = false;
+  Vec3 sep;
+  const Status s = detail::satPolyhedra(A, B, c, hit, &sep, opt.warm_dir);
+  if (s != Status::Ok) return s;
+  if (hit) {
+    c.sub_a = c.sub_b = c.feature_b = 0;
+    out.push(c);
+    if (opt.warm_dir) *opt.warm_dir = c.normal;
+  } else if (opt.warm_dir) {
+    *opt.warm_dir = sep;
+  }
+  return Status::Ok;
+}
 Status polyPlane(const ShapeRef& a, const Pose& Xa, const ShapeRef&, const Pose& Xb,
                  const NarrowphaseOptions&, Manifold& out) {
   Contact c;
@@ -175,7 +198,7 @@ Table build() {
   REG(TriSphere, Polyhedron, trisphereAny);
   REG(TriSphere, Plane, trisphereAny);
   REG(TriSphere, Triangle, trisphereAny);
-  REG(Polyhedron, Polyhedron, generic);
+  REG(Polyhedron, Polyhedron, polyPoly);
   REG(Polyhedron, Plane, polyPlane);
   REG(Polyhedron, Triangle, generic);
   // Ellipsoids: generic GJK/EPA on their support function, exact analytic against planes.

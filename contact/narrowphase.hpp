@@ -37,12 +37,14 @@
 ///                 sphere  trisph  poly   ellips  plane  triangle
 ///   sphere          a       c      a      e       a      a
 ///   trisphere       c       c      c      c       c      c
-///   polyhedron      a       c      g      e       a      g
+///   polyhedron      a       c      a      e       a      g
 ///   ellipsoid       e       c      e      e       a      e
 ///   plane           a       c      a      a       .      .
 ///   triangle        a       c      g      e       .      .
-/// The lower triangle is the upper one swapped (normal flipped). Every 'a' cell that has a
-/// generic counterpart (sphere-sphere, sphere-poly, sphere-triangle) is tested against it; the
+/// The lower triangle is the upper one swapped (normal flipped). Polyhedron-polyhedron's 'a' is
+/// the exact separating-axis test with provable pruning (sat_pruned.cpp). Every 'a' cell that
+/// has a generic counterpart (sphere-sphere, sphere-poly, sphere-triangle, poly-poly) is tested
+/// against it; the
 /// ellipsoid cells against a round ellipsoid's sphere answers and the certificate scorecard.
 /// The table refuses to build with an empty cell that involves a grain kind.
 #include <array>
@@ -111,6 +113,8 @@ struct NarrowphaseCounters {
                                ///< that fails the projected-overlap self-check for polytopes
                                ///< (answered by SAT), or a spurious 'touching' with a sphere
                                ///< involved (answered by MPR)
+  long sat_queries = 0;        ///< polyhedron pairs answered by the pruned SAT (sat_pruned.cpp)
+  long sat_fallbacks = 0;      ///< ... of which had no overlap certificate: the unpruned SAT decided
 };
 NarrowphaseCounters& narrowphaseCounters();
 

@@ -28,21 +28,28 @@ void worldVertices(const ConvexBody& b, const Vec3& origin, std::vector<Vec3>& o
 }  // namespace
 
 Vec3 polytopeContactPoint(const ConvexBody& A, const ConvexBody& B, const Vec3& n, double depth) {
-  using geom2::Vec2;
   const Vec3 origin = A.p;
-  std::vector<Vec3> VA, VB;
+  thread_local std::vector<Vec3> VA, VB;  // no heap allocation per contact once warm
+  VA.clear(), VB.clear();
   worldVertices(A, origin, VA);
   worldVertices(B, origin, VB);
+  return polytopeContactPointOf(VA, VB, n, depth, A.boundingRadius(), origin);
+}
+
+Vec3 polytopeContactPointOf(const std::vector<Vec3>& VA, const std::vector<Vec3>& VB, const Vec3& n, double depth,
+                            double L, const Vec3& origin) {
+  using geom2::Vec2;
   double hA = -1e300, hB = 1e300;
   for (const auto& x : VA) hA = std::max(hA, n.dot(x));
   for (const auto& x : VB) hB = std::min(hB, n.dot(x));
-  const double L = A.boundingRadius();
   const double tol = 1e-9 * L + 1e-6 * std::max(depth, 0.0);
   const Vec3 e1 = (std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(n).normalized();
   const Vec3 e2 = n.cross(e1);
   // Feature of each body inside the overlap slab hB <= n.x <= hA, projected on the plane.
+  thread_local std::vector<Vec2> qbuf;
   auto feature = [&](const std::vector<Vec3>& V, bool isA) {
-    std::vector<Vec2> q;
+    std::vector<Vec2>& q = qbuf;
+    q.clear();
     for (const auto& x : V) {
       const double h = n.dot(x);
       if (isA ? h >= hB - tol : h <= hA + tol) q.emplace_back(e1.dot(x), e2.dot(x));

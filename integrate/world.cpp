@@ -458,7 +458,9 @@ void World::computeForces() {
     plane_o[w] = plane_n[w].dot(planes_[w].X.position_m);
   }
   const bool walls = !planes_.empty() || !meshes_.empty();
-#pragma omp parallel for schedule(dynamic, 512) num_threads(cfg_.threads)
+  double mesh_s = 0;
+  long mesh_q = 0;
+#pragma omp parallel for schedule(dynamic, 512) num_threads(cfg_.threads) reduction(+ : mesh_s, mesh_q)
   for (int i = 0; i < n; ++i) {
     Vec3 fi = s_.mass[i] * cfg_.gravity, ti = Vec3::Zero();
     for (int a = I.adj_off[i]; a < I.adj_off[i + 1]; ++a) {
@@ -542,7 +544,10 @@ void World::computeForces() {
         const double r = s_.bound_r[i];
         if ((xm.array() < bb.first.array() - r).any() || (xm.array() > bb.second.array() + r).any()) continue;
         std::vector<Contact> cs;
+        const double tm0 = omp_get_wtime();
         const Status st = collideMesh(ref, Xi, *M.mesh, M.X, cfg_.narrowphase, cs, M.options);
+        mesh_s += omp_get_wtime() - tm0;
+        ++mesh_q;
         if (st != Status::Ok) worst = kInf, worst_id = kMeshBase + w;
         for (const auto& c : cs) {
           // The wall is rigid: its material velocity at the contact is that of its own surface
@@ -569,6 +574,8 @@ void World::computeForces() {
   }
   const double tp2 = omp_get_wtime();
   prof_.particles += tp2 - tp1;
+  prof_.mesh_thread += mesh_s;
+  prof_.mesh_queries += mesh_q;
   // Worst overlap: a max, independent of order; the particle is looked up only when needed.
   double worst = 0;
 #pragma omp parallel for schedule(static) num_threads(cfg_.threads) reduction(max : worst)

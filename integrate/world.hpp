@@ -122,6 +122,9 @@ class World {
   std::vector<WallContact> meshContacts(int i) const;
   const WorldConfig& config() const { return cfg_; }
   void setThreads(int t);
+  /// Narrowphase backend and options from the next step on (benchmarks compare backends on one
+  /// state; contacts and their histories are kept).
+  void setNarrowphase(const NarrowphaseOptions& o) { cfg_.narrowphase = o; }
 
   double kineticEnergy() const;
   double potentialEnergy() const;  ///< gravity, relative to z = 0
@@ -136,8 +139,13 @@ class World {
   int neighbourRebuilds() const { return rebuilds_; }
   /// Wall-clock seconds spent per phase since construction: integrate (kicks, drift, the guard's
   /// scan), neighbours, pairs, particles (pair sums and walls), serial (wall loads), guard.
+  /// mesh_thread is inside particles: thread-seconds in grain-mesh queries (summed over the
+  /// threads, so at T threads about T x its share of the particles phase's wall time), timed only
+  /// for grains inside a mesh's bounding box. mesh_queries counts those grain-mesh queries.
   struct Profile {
     double integrate = 0, neighbours = 0, pairs = 0, particles = 0, serial = 0, guard = 0;
+    double mesh_thread = 0;
+    long mesh_queries = 0;
   };
   const Profile& profile() const { return prof_; }
   /// Order-dependent hash of positions, orientations and velocities (bit-level determinism).

@@ -229,6 +229,7 @@ ConvexPolyhedron ConvexPolyhedron::fromPoints(const std::vector<Vec3>& pts,
       if (edge_seen.emplace(std::make_pair(a, b), 1).second) P.edges_.push_back({a, b});
     }
   }
+  P.buildEdgeFaces();
   // Slivers: minimum width over face normals against the diameter.
   double width = 1e300;
   for (const auto& n : P.face_normals_) {
@@ -430,7 +431,41 @@ ConvexPolyhedron ConvexPolyhedron::deserialize(binio::Reader& r) {
   for (int k : P.face_index_) ok = ok && k >= 0 && k < nv;
   for (const auto& e : P.edges_) ok = ok && e[0] >= 0 && e[0] < nv && e[1] >= 0 && e[1] < nv;
   if (!ok) r.fail("polyhedron record is inconsistent (damaged file)");
+  P.buildEdgeFaces();
+  for (const auto& ef : P.edge_faces_) ok = ok && ef[0] >= 0 && ef[1] >= 0;
+  if (!ok) r.fail("polyhedron record is inconsistent (an edge not shared by two faces: damaged file)");
   return P;
+}
+
+void ConvexPolyhedron::buildEdgeFaces() {
+  std::map<std::pair<int, int>, std::array<int, 2>> at;
+  for (size_t f = 0; f + 1 < face_start_.size(); ++f) {
+    const int n = face_start_[f + 1] - face_start_[f];
+    for (int k = 0; k < n; ++k) {
+      int a = face_index_[face_start_[f] + k], b = face_index_[face_start_[f] + (k + 1) % n];
+      if (a > b) std::swap(a, b);
+      auto it = at.emplace(std::make_pair(a, b), std::array<int, 2>{-1, -1}).first;
+      (it->second[0] < 0 ? it->second[0] : it->second[1]) = static_cast<int>(f);
+    }
+  }
+  edge_faces_.clear();
+  edge_geom_.clear();
+  for (const auto& e : edges_) {
+    const auto it = at.find({std::min(e[0], e[1]), std::max(e[0], e[1])});
+    edge_faces_.push_back(it == at.end() ? std::array<int, 2>{-1, -1} : it->second);
+    const auto& ef = edge_faces_.back();
+    if (ef[0] < 0 || ef[1] < 0) continue;  // deserialize rejects such a record
+    EdgeGeom g;
+    const Vec3 &a = vertices_[e[0]], &b = vertices_[e[1]];
+    g.mid = 0.5 * (a + b);
+    g.vec = b - a;
+    g.half = 0.5 * g.vec.norm();
+    g.u = face_normals_[ef[0]];
+    g.w = face_normals_[ef[1]];
+    g.arc = g.w.cross(g.u);
+    g.v0 = e[0];
+    edge_geom_.push_back(g);
+  }
 }
 
 }  // namespace interlock

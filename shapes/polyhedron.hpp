@@ -40,6 +40,17 @@ class ConvexPolyhedron {
   const std::vector<int>& faceStart() const { return face_start_; }  ///< CSR offsets
   const std::vector<int>& faceIndex() const { return face_index_; }  ///< CSR vertex indices
   const std::vector<std::array<int, 2>>& edges() const { return edges_; }
+  /// The two faces that meet at each edge (derived from the faces, not stored in files): the
+  /// edge's arc on the Gauss map, for the separating-axis test's Minkowski-face check.
+  const std::vector<std::array<int, 2>>& edgeFaces() const { return edge_faces_; }
+  /// Per edge, body frame, derived like edgeFaces: midpoint, vector v1 - v0, half-length, its two
+  /// face normals u, w and their cross product w x u (the normal of its Gauss-map arc).
+  struct EdgeGeom {
+    Vec3 mid, vec, u, w, arc;
+    double half;
+    int v0;
+  };
+  const std::vector<EdgeGeom>& edgeGeom() const { return edge_geom_; }
 
   /// argmax_{x in shape} d.x in the body frame (d != 0). Brute force: grains have few vertices.
   Vec3 support(const Vec3& d) const { return vertices_[supportIndex(d)]; }
@@ -62,6 +73,9 @@ class ConvexPolyhedron {
   std::vector<Vec3> face_normals_;
   std::vector<double> face_offsets_;
   std::vector<std::array<int, 2>> edges_;
+  std::vector<std::array<int, 2>> edge_faces_;
+  std::vector<EdgeGeom> edge_geom_;
+  void buildEdgeFaces();
   double bounding_radius_ = 0;
   MassProperties unit_;
   Pose input_from_body_;

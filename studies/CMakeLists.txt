@@ -10,7 +10,7 @@ add_library(interlock_studies
             diagnose/diagnose.cpp diagnose/simulate.cpp diagnose/score.cpp diagnose/decide.cpp diagnose/verify.cpp
             diagnose/report.cpp
             table/table.cpp
-            bench/scorecard_json.cpp bench/bench_settle.cpp
+            bench/scorecard_json.cpp bench/bench_settle.cpp bench/bench_wheel.cpp
             plots/run_plot.cpp)
 target_compile_definitions(interlock_studies PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(interlock_studies PUBLIC interlock_contact interlock_integrate interlock_bed interlock_wheel yaml-cpp

@@ -15,7 +15,7 @@ interlock_test(test_shapes unit interlock_shapes unit/shapes/test_sphere_trisphe
                unit/shapes/test_ellipsoid.cpp unit/shapes/test_grain.cpp)
 interlock_test(test_contact unit interlock_contact unit/contact/test_pair_table.cpp unit/contact/test_analytic.cpp
                unit/contact/test_mesh.cpp unit/contact/test_laws.cpp unit/contact/test_interaction.cpp
-               unit/contact/test_ellipsoid_contact.cpp)
+               unit/contact/test_ellipsoid_contact.cpp unit/contact/test_sat_pruned.cpp)
 target_compile_definitions(test_contact PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 interlock_test(test_integrate unit interlock_integrate unit/integrate/test_world.cpp)
 interlock_test(test_bed unit interlock_bed unit/bed/test_bed.cpp)

@@ -14,6 +14,7 @@
 #include "bed/presets.hpp"
 #include "studies/run/bed_study.hpp"
 #include "studies/bench/bench_settle.hpp"
+#include "studies/bench/bench_wheel.hpp"
 #include "studies/config/bed_config.hpp"
 #include "studies/config/wheel_config.hpp"
 #include "studies/run/wheel_study.hpp"
@@ -89,6 +90,16 @@ int main(int argc, char** argv) {
   settle->add_option("--threads", b_threads, "OpenMP threads")->check(CLI::PositiveNumber);
   settle->add_option("--dt", b_dt, "time step [s] (benchmark A: 1e-5)")->check(CLI::PositiveNumber);
   settle->add_option("--size", b_size, "sphere radius / tri-sphere circumscribed radius / cube half-edge [m]");
+  auto* bwheel = bench->add_subcommand("wheel", "the quick wheel case on its settled bed, fixed steps from a cached state (one JSON line)");
+  studies::WheelBenchParams bw;
+  bwheel->add_option("--shape", bw.shape, "sphere | trisphere | polyhedron")
+      ->check(CLI::IsMember({"sphere", "trisphere", "polyhedron"}));
+  bwheel->add_option("--slip", bw.slip, "slip of the case")->check(CLI::Range(-0.95, 0.99));
+  bwheel->add_option("--warmup-s", bw.warmup_s, "simulated seconds before the timed steps (default: ramp + spin-up)");
+  bwheel->add_option("--steps", bw.steps, "timed steps")->check(CLI::PositiveNumber);
+  bwheel->add_option("--threads", bw.threads, "OpenMP threads")->check(CLI::PositiveNumber);
+  bwheel->add_option("--out", bw.out_dir, "folder for the cached beds and warm states")->default_str("out/bench-wheel");
+  bwheel->add_option("--backend", bw.backend, "narrowphase backend (default: the production one)");
 
   // Beds: one config/preset reader for bed, bed-fig3 and bed-matched.
   std::string bed_cfg, bed_preset, bed_out = "out/bed", bed_shapes = "sphere,trisphere,polyhedron";
@@ -338,6 +349,10 @@ int main(int argc, char** argv) {
       auto r = studies::runSettleBench(p, b_steps);
       r.shape = b_shape;
       std::cout << r.json() << std::endl;
+      return 0;
+    }
+    if (*bwheel) {
+      std::cout << studies::runWheelBench(bw).json() << std::endl;
       return 0;
     }
     if (*tb) {

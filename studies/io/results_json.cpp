@@ -73,7 +73,7 @@ void from_json(const json& j, TriaxialResult& r) {
 
 namespace interlock {
 namespace {
-INTERLOCK_JSON_FIELDS(World::Profile, integrate, neighbours, pairs, particles, serial, guard)
+INTERLOCK_JSON_FIELDS(World::Profile, integrate, neighbours, pairs, particles, serial, guard, mesh_thread, mesh_queries)
 }  // namespace
 void to_json(json& j, const World::Profile& p) { fieldsToJson(j, p); }
 void from_json(const json& j, World::Profile& p) { fieldsFromJson(j, p); }
@@ -84,6 +84,9 @@ namespace {
 INTERLOCK_JSON_FIELDS(CaseResult, grains, steps, wall_s, peak_rss_mb)
 INTERLOCK_JSON_FIELDS(SettleBenchResult, shape, particles, steps, threads, dt_s, setup_s, wall_s, particle_steps_per_s,
                       dense_particle_steps_per_s, contacts_per_particle, peak_rss_mb, state_hash)
+INTERLOCK_JSON_FIELDS(WheelBenchResult, shape, backend, grains, threads, slip, dt_s, warmup_s, warmup_steps, steps,
+                      wall_s, us_per_grain_step, contacts_per_particle, wheel_contacts, neighbour_rebuilds,
+                      generic_queries, epa_fallbacks, sat_queries, sat_fallbacks, wheel_x_m, sinkage_m, peak_rss_mb, warm_state, state_hash)
 }  // namespace
 void to_json(json& j, const CaseResult& r) {
   j = r.summary;
@@ -100,6 +103,15 @@ void to_json(json& j, const SettleBenchResult& r) {
   j["profile_s"] = r.profile;  // wall seconds per phase
 }
 void from_json(const json& j, SettleBenchResult& r) {
+  fieldsFromJson(j, r);
+  if (j.contains("profile_s")) r.profile = j.at("profile_s").get<World::Profile>();
+}
+void to_json(json& j, const WheelBenchResult& r) {
+  fieldsToJson(j, r);
+  j["benchmark"] = "wheel";
+  j["profile_s"] = r.profile;  // wall seconds per phase over the timed steps (mesh_thread: thread-seconds)
+}
+void from_json(const json& j, WheelBenchResult& r) {
   fieldsFromJson(j, r);
   if (j.contains("profile_s")) r.profile = j.at("profile_s").get<World::Profile>();
 }

@@ -14,6 +14,7 @@
 #include "bed/prepare.hpp"
 #include "bed/triaxial.hpp"
 #include "studies/bench/bench_settle.hpp"
+#include "studies/bench/bench_wheel.hpp"
 #include "studies/run/wheel_study.hpp"
 #include "wheel/rig.hpp"
 
@@ -43,4 +44,6 @@ void to_json(nlohmann::json& j, const CaseResult& r);
 void from_json(const nlohmann::json& j, CaseResult& r);
 void to_json(nlohmann::json& j, const SettleBenchResult& r);
 void from_json(const nlohmann::json& j, SettleBenchResult& r);
+void to_json(nlohmann::json& j, const WheelBenchResult& r);
+void from_json(const nlohmann::json& j, WheelBenchResult& r);
 }  // namespace interlock::studies

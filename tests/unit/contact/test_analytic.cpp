@@ -151,7 +151,8 @@ TEST_P(OverrideVsGeneric, AgreesWithTheGenericPath) {
 
 INSTANTIATE_TEST_SUITE_P(Overrides, OverrideVsGeneric,
                          ::testing::Values(scenes::PairType::SphereSphere, scenes::PairType::SpherePoly,
-                                           scenes::PairType::SphereTriangle, scenes::PairType::TriSpherePoly),
+                                           scenes::PairType::SphereTriangle, scenes::PairType::TriSpherePoly,
+                                           scenes::PairType::PolyPoly),
                          [](const auto& info) {
                            std::string s = scenes::pairTypeName(info.param);
                            for (auto& ch : s)

@@ -1,0 +1,119 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The polyhedron-polyhedron cell (contact/sat_pruned.cpp): the pruned separating-axis test must
+// give the unpruned reference's answer (satConvex, every face and edge-pair axis) on every pair,
+// whatever the warm guess, and decide separation exactly where the pruning alone could not.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "contact/convex_body.hpp"
+#include "contact/scenes.hpp"
+
+using namespace interlock;
+
+namespace {
+struct Answer {
+  bool hit = false;
+  Contact c{};
+  Vec3 sep = Vec3::Zero();
+};
+Answer pruned(const scenes::PairCase& pc, const Vec3* guess = nullptr) {
+  const detail::ConvexBody A(pc.a.ref(), pc.Xa), B(pc.b.ref(), pc.Xb);
+  Answer r;
+  EXPECT_EQ(detail::satPolyhedra(A, B, r.c, r.hit, &r.sep, guess), Status::Ok);
+  return r;
+}
+Answer reference(const scenes::PairCase& pc) {
+  const detail::ConvexBody A(pc.a.ref(), pc.Xa), B(pc.b.ref(), pc.Xb);
+  Answer r;
+  EXPECT_EQ(detail::satConvex(A, B, r.c, r.hit), Status::Ok);
+  return r;
+}
+void expectSameAnswer(const scenes::PairCase& pc, const Answer& p, const Answer& s) {
+  const detail::ConvexBody A(pc.a.ref(), pc.Xa), B(pc.b.ref(), pc.Xb);
+  const double band = 1e-9 * pc.size_m;  // the contract's touching band
+  if (p.hit != s.hit) {
+    EXPECT_LT(p.hit ? p.c.depth_m : s.c.depth_m, band) << pc.tag << ": decisions differ away from touching";
+    return;
+  }
+  if (!p.hit) {
+    // The separating axis it returns must prove separation.
+    EXPECT_LT(detail::projectedOverlap(A, B, p.sep.normalized()), 0.0) << pc.tag;
+    return;
+  }
+  // Both are minima over the same axis set: equal up to rounding.
+  EXPECT_NEAR(p.c.depth_m, s.c.depth_m, 1e-12 * pc.size_m) << pc.tag;
+  EXPECT_NEAR(p.c.normal.norm(), 1.0, 1e-12);
+  EXPECT_NEAR(detail::projectedOverlap(A, B, p.c.normal), p.c.depth_m, 1e-12 * pc.size_m) << pc.tag;
+  // A unique minimum gives the same normal (ties, e.g. parallel faces, may pick another axis).
+  if (p.c.normal.dot(s.c.normal) > 1 - 1e-6) {
+    EXPECT_LT((p.c.point_m - s.c.point_m).norm(), 1e-9 * pc.size_m) << pc.tag;
+  }
+}
+}  // namespace
+
+TEST(PrunedSat, GivesTheUnprunedSeparatingAxisAnswerOnRandomPairs) {
+  int hits = 0, misses = 0;
+  // Seed 1005 holds a separated pair (gap along an edge-edge axis) that the pruned search alone
+  // calls a contact 1 % of the grain size deep: found by a search over 60 x 3,000 random pairs
+  // with the overlap certificate switched off. With it, the answer must be the reference's.
+  for (std::uint64_t seed : {77, 1005}) {
+    scenes::RandomPairConfig rc;
+    rc.seed = seed;
+    for (const auto& pc : scenes::randomPairs(scenes::PairType::PolyPoly, 3000, rc)) {
+      const Answer p = pruned(pc), s = reference(pc);
+      expectSameAnswer(pc, p, s);
+      (p.hit ? hits : misses)++;
+    }
+  }
+  // The sample exercises both outcomes in numbers (a test of only contacts could not fail on
+  // separation, and the reverse).
+  EXPECT_GT(hits, 1200);
+  EXPECT_GT(misses, 1200);
+}
+
+TEST(PrunedSat, AnswerDoesNotDependOnTheWarmGuess) {
+  scenes::RandomPairConfig rc;
+  rc.seed = 78;
+  std::uint64_t st = 99;
+  for (const auto& pc : scenes::randomPairs(scenes::PairType::PolyPoly, 800, rc)) {
+    const Answer s = reference(pc);
+    const Vec3 guess = scenes::randomRotation(st) * Vec3::UnitX();
+    expectSameAnswer(pc, pruned(pc, &guess), s);
+    if (s.hit) expectSameAnswer(pc, pruned(pc, &s.c.normal), s);
+  }
+}
+
+TEST(PrunedSat, HardCasesAgreeWithTheReference) {
+  int n = 0;
+  for (const auto& pc : scenes::hardCases()) {
+    if (pc.type != scenes::PairType::PolyPoly) continue;
+    expectSameAnswer(pc, pruned(pc), reference(pc));
+    ++n;
+  }
+  EXPECT_GT(n, 3);
+}
+
+// Two cubes crossed edge to edge (A's top edge along x, B's bottom edge along y), a gap s
+// between the edges. Every face axis overlaps, by (a/2 - s)/sqrt(2) along A's tilted faces:
+// less than s for s = 0.3 a, so the pruning's bound U is below the gap and only the overlap
+// certificate stands between the search and a false contact.
+TEST(PrunedSat, CrossedEdgesWithAGapWiderThanTheFaceBoundAreSeparated) {
+  const double a = 0.004;
+  const AnyShape cube(ConvexPolyhedron::box(Vec3::Constant(a)));
+  const double h = a * std::sqrt(2.0) / 2;  // centre to edge of a cube turned 45 degrees
+  for (double s : {0.3 * a, 0.05 * a, 1e-4 * a, -1e-4 * a, -0.02 * a}) {
+    scenes::PairCase pc{scenes::PairType::PolyPoly, cube, cube, {}, {}, "crossed edges", a};
+    pc.Xa.orientation = Quat(Eigen::AngleAxisd(M_PI / 4, Vec3::UnitX()));
+    pc.Xb.orientation = Quat(Eigen::AngleAxisd(M_PI / 4, Vec3::UnitY()));
+    pc.Xb.position_m = Vec3(0, 0, 2 * h + s);
+    const Answer p = pruned(pc), r = reference(pc);
+    EXPECT_EQ(p.hit, s < 0) << "gap " << s;
+    expectSameAnswer(pc, p, r);
+    if (s < 0) {
+      EXPECT_NEAR(p.c.depth_m, -s, 1e-12 * a);
+      EXPECT_GT(std::abs(p.c.normal.z()), 1 - 1e-9);  // edge-edge: along the line between the edges
+    }
+  }
+}
+

@@ -181,6 +181,34 @@ Status trisphereAny(const ShapeRef& a, const Pose& Xa, const ShapeRef& b, const 
   return Status::Ok;
 }
 
+// Tri-sphere pairs (most of a tri-sphere bed): the nine sub-sphere pairs directly, each computed
+// exactly as the compound forwarding above computes it (sphere B_j against sphere A_i, then
+// flipped), in its order, so the contacts are the same bits; it saves the nested dispatch, the
+// twelve sub-centre placements and the manifold copies (47 % of a quick tri-sphere wheel step
+// went there, perf 2026-12-18). Pairs whose bounding spheres are apart (most of a neighbour list)
+// stop at one distance: a sub-sphere contact needs the centres within the sum of the bounding
+// radii, and the 1e-9 margin is far above rounding, so no contact is ever skipped.
+Status trisphereTrisphere(const ShapeRef& a, const Pose& Xa, const ShapeRef& b, const Pose& Xb,
+                          const NarrowphaseOptions& opt, Manifold& out) {
+  if (!opt.analytic) return trisphereAny(a, Xa, b, Xb, opt, out);
+  const auto& TA = a.as<TriSphere>();
+  const auto& TB = b.as<TriSphere>();
+  const double reach = TA.boundingRadius() + TB.boundingRadius();
+  if ((Xb.position_m - Xa.position_m).squaredNorm() > reach * reach * (1 + 1e-9)) return Status::Ok;
+  const double ra = TA.subRadius(), rb = TB.subRadius();
+  Vec3 xa[3], xb[3];
+  for (int i = 0; i < 3; ++i) xa[i] = Xa.toWorld(TA.subCentre(i)), xb[i] = Xb.toWorld(TB.subCentre(i));
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      Contact c;
+      if (!analytic::sphereSphere(rb, xb[j], ra, xa[i], c)) continue;
+      c.normal = -c.normal;
+      c.sub_a = i, c.sub_b = j, c.feature_b = 0;
+      out.push(c);
+    }
+  return Status::Ok;
+}
+
 Table build() {
   Table t;
   auto reg = [&](ShapeKind a, ShapeKind b, PairFn f, PairFn fswap) {
@@ -194,7 +222,7 @@ Table build() {
   REG(Sphere, Plane, spherePlane);
   REG(Sphere, Triangle, sphereTriangle);
   REG(TriSphere, Sphere, trisphereAny);
-  REG(TriSphere, TriSphere, trisphereAny);
+  REG(TriSphere, TriSphere, trisphereTrisphere);
   REG(TriSphere, Polyhedron, trisphereAny);
   REG(TriSphere, Plane, trisphereAny);
   REG(TriSphere, Triangle, trisphereAny);

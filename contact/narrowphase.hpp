@@ -36,13 +36,14 @@
 ///           'c' compound forwarded per sub-sphere, '.' deliberately empty)
 ///                 sphere  trisph  poly   ellips  plane  triangle
 ///   sphere          a       c      a      e       a      a
-///   trisphere       c       c      c      c       c      c
+///   trisphere       c       a      c      c       c      c
 ///   polyhedron      a       c      a      e       a      g
 ///   ellipsoid       e       c      e      e       a      e
 ///   plane           a       c      a      a       .      .
 ///   triangle        a       c      g      e       .      .
 /// The lower triangle is the upper one swapped (normal flipped). Polyhedron-polyhedron's 'a' is
-/// the exact separating-axis test with provable pruning (sat_pruned.cpp). Every 'a' cell that
+/// the exact separating-axis test with provable pruning (sat_pruned.cpp); tri-sphere-tri-sphere's
+/// 'a' computes the compound forwarding's nine sub-pairs in one place (the same bits). Every 'a' cell that
 /// has a generic counterpart (sphere-sphere, sphere-poly, sphere-triangle, poly-poly) is tested
 /// against it; the
 /// ellipsoid cells against a round ellipsoid's sphere answers and the certificate scorecard.

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "contact/convex_body.hpp"
 #include "contact/scenes.hpp"
@@ -115,6 +116,46 @@ TEST(TriSphereCompound, ContactIsPerSubSphereNeverTheHull) {
   Manifold m;
   collide(ShapeRef(t), Pose{}, ShapeRef(probe), Xp, {}, m);
   EXPECT_EQ(m.n, 0);
+}
+
+// The tri-sphere-tri-sphere cell computes the nine sub-pairs in one place; it must give the
+// compound forwarding's answer bit for bit (sphere A_i against tri-sphere B goes through the
+// forwarding), in its order, or tri-sphere beds would change from one build to the next.
+TEST(TriSphereCompound, PairCellGivesTheForwardingsContactsBitForBit) {
+  std::uint64_t st = 3;
+  int contacts = 0, pairs_touching = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const TriSphere ta(1e-3 * (1 + 0.5 * (k % 3)), 1.7e-3), tb(1.2e-3, 2.1e-3 * (1 + 0.2 * (k % 2)));
+    Pose Xa, Xb;
+    Xa.orientation = scenes::randomRotation(st);
+    Xb.orientation = scenes::randomRotation(st);
+    Xa.position_m = Vec3(0.3, -0.2, 0.1);
+    // Centres 0.4 to 1.1 of the sum of the bounding radii apart: from deep overlap to apart.
+    const double reach = ta.boundingRadius() + tb.boundingRadius();
+    Xb.position_m = Xa.position_m + (0.4 + 0.7 * (k % 97) / 96.0) * reach * (scenes::randomRotation(st) * Vec3::UnitX());
+    Manifold cell;
+    ASSERT_EQ(collide(ShapeRef(ta), Xa, ShapeRef(tb), Xb, {}, cell), Status::Ok);
+    Manifold fwd;
+    for (int i = 0; i < 3; ++i) {
+      const Sphere si(ta.subRadius());
+      Pose Xs = Xa;
+      Xs.position_m = Xa.toWorld(ta.subCentre(i));
+      Manifold m;
+      ASSERT_EQ(collide(ShapeRef(si), Xs, ShapeRef(tb), Xb, {}, m), Status::Ok);
+      for (int c = 0; c < m.n; ++c) m.c[c].sub_a = i, fwd.push(m.c[c]);
+    }
+    ASSERT_EQ(cell.n, fwd.n) << k;
+    pairs_touching += cell.n > 0;
+    for (int c = 0; c < cell.n; ++c, ++contacts) {
+      EXPECT_EQ(cell.c[c].sub_a, fwd.c[c].sub_a);
+      EXPECT_EQ(cell.c[c].sub_b, fwd.c[c].sub_b);
+      EXPECT_EQ(std::memcmp(&cell.c[c].normal, &fwd.c[c].normal, sizeof(Vec3)), 0) << k;
+      EXPECT_EQ(std::memcmp(&cell.c[c].depth_m, &fwd.c[c].depth_m, sizeof(double)), 0) << k;
+      EXPECT_EQ(std::memcmp(&cell.c[c].point_m, &fwd.c[c].point_m, sizeof(Vec3)), 0) << k;
+    }
+  }
+  EXPECT_GT(pairs_touching, 400);
+  EXPECT_GT(contacts, 1000);
 }
 
 TEST(TriSphereCompound, LyingFlatOnAPlaneTouchesWithAllThreeSpheres) {

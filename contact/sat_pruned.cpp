@@ -107,16 +107,24 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
     if (nA[f].dot(d0) > nA[fa0].dot(d0)) fa0 = f;
   for (int f = 1; f < static_cast<int>(nB.size()); ++f)
     if (nB[f].dot(d0) < nB[fb0].dot(d0)) fb0 = f;
+  // Ties (the contract): the lowest face index of A, then of B, then edge pairs. Each axis has a
+  // rank in that order; an equal overlap replaces the best only from a lower rank, so the order
+  // in which the pruning visits the faces does not show in the answer.
+  long best_rank = -1;
+  const long nfa = static_cast<long>(nA.size()), nfb = static_cast<long>(nB.size());
+  auto offer = [&](double ov, long rank, const Vec3& n) {
+    if (ov < U || (ov == U && rank < best_rank)) U = ov, best = n, best_rank = rank;
+  };
   auto faceA = [&](int f) {
-    if (dA[f] - nA[f].dot(bs) >= U) return false;
+    if (dA[f] - nA[f].dot(bs) > U) return false;  // (an equal bound may still tie at a lower rank)
     const double ov = dA[f] - minDot(vB, nA[f]);
-    if (ov < U) U = ov, best = nA[f];
+    offer(ov, f, nA[f]);
     return ov < 0;
   };
   auto faceB = [&](int f) {  // A -> B along -n_B
-    if (dB[f] - nB[f].dot(as) >= U) return false;
+    if (dB[f] - nB[f].dot(as) > U) return false;
     const double ov = dB[f] - minDot(vA, nB[f]);
-    if (ov < U) U = ov, best = -nB[f];
+    offer(ov, nfa + f, -nB[f]);
     return ov < 0;
   };
   if (faceA(fa0) || faceB(fb0)) return separated(best);
@@ -169,7 +177,7 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
         const Vec3& xa = vA[ga.v0];
         if (n.dot(xa) < 0) n = -n;  // outward from A (its origin, the centroid, is inside)
         const double ov = n.dot(xa - vB[gB.v0]);
-        if (ov < U) U = ov, best = n;
+        offer(ov, nfa + nfb + static_cast<long>(a) * static_cast<long>(eB.size()) + gb.edge, n);
         if (U < 0) return true;
       }
     }

@@ -5,7 +5,7 @@ add_library(interlock_studies
             config/yaml_check.cpp config/soil_file.cpp config/bed_config.cpp config/wheel_config.cpp
             io/measured.cpp io/results_json.cpp
             run/bed_study.cpp run/wheel_study.cpp run/triaxial_study.cpp
-            sweep/farm.cpp sweep/sweep.cpp
+            sweep/farm.cpp sweep/sweep.cpp sweep/wheel_jobs.cpp
             calibrate/calibrate.cpp
             diagnose/diagnose.cpp diagnose/simulate.cpp diagnose/score.cpp diagnose/decide.cpp diagnose/verify.cpp
             diagnose/report.cpp

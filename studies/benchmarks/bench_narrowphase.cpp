@@ -86,9 +86,12 @@ int registerAll() {
         benchmark::RegisterBenchmark(name.c_str(), BM_Query, b, t, warm, false);
       }
     }
-    if (!poly) {
+    // The production cells: analytic overrides (poly-poly: the pruned SAT, cold and warm-started).
+    if (t != PairType::PolyTriangle) {
       const std::string name = std::string(scenes::pairTypeName(t)) + "/analytic";
       benchmark::RegisterBenchmark(name.c_str(), BM_Query, kDefaultBackend, t, false, true);
+      if (t == PairType::PolyPoly)
+        benchmark::RegisterBenchmark((name + "/warm").c_str(), BM_Query, kDefaultBackend, t, true, true);
     }
   }
   return 0;

@@ -15,6 +15,7 @@
 #include "studies/run/bed_study.hpp"
 #include "studies/bench/bench_settle.hpp"
 #include "studies/bench/bench_wheel.hpp"
+#include "studies/sweep/wheel_jobs.hpp"
 #include "studies/config/bed_config.hpp"
 #include "studies/config/wheel_config.hpp"
 #include "studies/run/wheel_study.hpp"
@@ -140,7 +141,9 @@ int main(int argc, char** argv) {
   wh->add_option("--slip", wh_slips, "slip(s) to run instead of the config's (driving > 0, braking < 0)");
   wh->add_option("--omega", wh_omega, "angular velocity [rad/s] instead of the config's");
   wh->add_option("--out", wh_out, "output folder");
-  wh->add_option("--threads", wh_threads, "OpenMP threads");
+  wh->add_option("--threads", wh_threads, "OpenMP threads per case");
+  int wh_jobs = 0;
+  wh->add_option("--jobs", wh_jobs, "cases at once, as processes (the bed uses jobs x threads)")->check(CLI::PositiveNumber);
   wh->add_flag("--resume", wh_resume, "continue from checkpoints; skip finished cases");
   wh->add_option("--stop-after-steps", wh_stop, "checkpoint and stop after this many wheel steps (split long runs into jobs)");
   bool wh_conv = false;
@@ -422,10 +425,11 @@ int main(int argc, char** argv) {
       if (wh_omega > 0) c.omegas = {wh_omega};
       if (!wh_out.empty()) c.out_dir = wh_out;
       if (wh_threads > 0) c.threads = wh_threads;
+      if (wh_jobs > 0) c.jobs = wh_jobs;
       c.stop_after_steps = wh_stop;
       if (wh_conv) return studies::runWheelConvergence(c, c.slips.front());
       try {
-        return studies::runWheelSweep(c, wh_resume);
+        return studies::runWheelSweepJobs(c, wh_resume);
       } catch (const studies::StoppedEarly& e) {
         std::cerr << "interlock: " << e.what() << "\n";
         return 3;

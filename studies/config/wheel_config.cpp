@@ -32,6 +32,9 @@ WheelRunConfig presetWheel(const std::string& name) {
     // grain was crushed (the guard stopped the run: seen at i = 0.9 starting at 0.07 m and at
     // i = 0.99 starting at 0.12 m).
     c.rig.ramp_time_s = 0.08, c.rig.spinup_time_s = 0.04, c.rig.drive_time_s = 0.45;
+    // Seven cases of ~2,000 grains on a 2-core machine: two at a time on one thread each finish
+    // sooner than one at a time on two (a second thread speeds such a case up only ~1.3x).
+    c.jobs = 2, c.threads = 1;
     c.rig.margin_m = 0.12;
     c.rig.start_x_m = 0.18;
     c.out_dir = "out/wheel-quick";
@@ -46,7 +49,7 @@ WheelRunConfig presetWheel(const std::string& name) {
 WheelRunConfig loadWheelConfig(const std::string& path) { return loadWheelConfig(Reader::load(path), path); }
 
 WheelRunConfig loadWheelConfig(const Reader& r, const std::string& path) {
-  r.onlyKeys({"preset", "bed", "wheel", "rig", "contact", "grain_contact", "output", "threads"});
+  r.onlyKeys({"preset", "bed", "wheel", "rig", "contact", "grain_contact", "output", "threads", "jobs"});
   WheelRunConfig c;
   try {
     c = presetWheel(r.text("preset", "quick"));
@@ -54,6 +57,8 @@ WheelRunConfig loadWheelConfig(const Reader& r, const std::string& path) {
     r.fail("preset", e.what());
   }
   c.source = path;
+  // A config file runs its cases one at a time on `threads` unless it asks for jobs.
+  c.jobs = 1, c.threads = 2;
   if (r.has("bed")) {
     const Reader b = r.child("bed");
     if (b.has("file")) {
@@ -150,6 +155,7 @@ WheelRunConfig loadWheelConfig(const Reader& r, const std::string& path) {
     c.vtk_snapshots = static_cast<int>(o.number("vtk_snapshots", 0, 1000, "(count)", c.vtk_snapshots));
   }
   c.threads = static_cast<int>(r.number("threads", 1, 256, "(count)", c.threads));
+  c.jobs = static_cast<int>(r.number("jobs", 1, 256, "(count)", c.jobs));
   if (!c.stl_path.empty()) {
     try {
       StlOptions so;

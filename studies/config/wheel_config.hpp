@@ -14,7 +14,8 @@
 ///   grain_contact: {friction, rolling_friction, rolling_damping, cohesion_Jm3}   # for the run;
 ///           the bed keeps the parameters it was prepared with until the wheel is placed
 ///   output: {dir, checkpoint_every_s, vtk_snapshots}
-///   threads: 2
+///   threads: 2                    # per case
+///   jobs: 1                       # cases at once (processes; the bed uses jobs x threads)
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -39,6 +40,7 @@ struct WheelRunConfig {
   double checkpoint_every_s = 60;  ///< wall-clock seconds between checkpoints (0: off)
   int vtk_snapshots = 4;           ///< VTK snapshots per run (0: only the final state)
   int threads = 2;
+  int jobs = 1;                    ///< cases run at once as processes (each with `threads`); the bed uses all
   long stop_after_steps = 0;       ///< > 0: checkpoint and stop after this many wheel steps (split long runs; tests)
 };
 

@@ -28,4 +28,5 @@ rig:
   min_independent_samples: 4   # ... and the window holds >= 4 independent samples (n / tau)
 contact: {wheel_friction: 0.8, wheel_E_Pa: 7.0e10, wheel_poisson: 0.33, wheel_restitution: 0.5}
 output: {dir: ../../out/wheel-quick, checkpoint_every_s: 60, vtk_snapshots: 4}   # relative to this file
-threads: 2
+threads: 1      # per case
+jobs: 2         # cases at once, as processes (the bed uses jobs x threads)

@@ -203,32 +203,55 @@ CaseResult runWheelCase(const WheelRunConfig& c, const std::string& bed_path, do
   return r;
 }
 
+std::vector<WheelCaseSpec> wheelCases(const WheelRunConfig& c) {
+  std::vector<WheelCaseSpec> v;
+  const int ncase = static_cast<int>(c.slips.size() * c.omegas.size());
+  for (double omega : c.omegas)
+    for (double slip : c.slips) {
+      WheelCaseSpec k;
+      k.slip = slip, k.omega = omega;
+      k.dir = c.out_dir + "/" + caseFolder(slip, omega);
+      char label[96];
+      std::snprintf(label, sizeof label, "[case %d/%d slip %.2f omega %.1f]", static_cast<int>(v.size()) + 1, ncase,
+                    slip, omega);
+      k.label = label;
+      v.push_back(k);
+    }
+  return v;
+}
+
+bool caseFinished(const std::string& dir) {
+  return fs::exists(dir + "/summary.json") && !fs::exists(dir + "/checkpoint.ilck");
+}
+
 int runWheelSweep(const WheelRunConfig& c, bool resume) {
   const util::Stopwatch t0;
   const std::string bed_path = ensureBed(c, resume);
   const util::Stopwatch t_cases;
   int ran = 0;
   std::vector<CaseResult> res;
-  const int ncase = static_cast<int>(c.slips.size() * c.omegas.size());
-  int k = 0;
-  for (double omega : c.omegas)
-    for (double slip : c.slips) {
-      ++k;
-      const std::string dir = c.out_dir + "/" + caseFolder(slip, omega);
-      char label[96];
-      std::snprintf(label, sizeof label, "[case %d/%d slip %.2f omega %.1f]", k, ncase, slip, omega);
-      if (resume && fs::exists(dir + "/summary.json") && !fs::exists(dir + "/checkpoint.ilck")) {
-        res.push_back(readCaseSummary(dir));
-        res.back().reused = true;
-        std::cerr << label << " finished earlier: " << dir << "/summary.json\n";
-        continue;
-      }
-      res.push_back(runWheelCase(c, bed_path, slip, omega, dir, resume, label));
-      ++ran;
-      const double el = t_cases.seconds();
-      std::cerr << label << " done in " << util::timeText(res.back().wall_s) << "; sweep about "
-                << util::timeText(el / ran * (ncase - k)) << " left\n";
+  const auto cases = wheelCases(c);
+  const int ncase = static_cast<int>(cases.size());
+  for (int k = 0; k < ncase; ++k) {
+    const auto& kc = cases[k];
+    if (resume && caseFinished(kc.dir)) {
+      res.push_back(readCaseSummary(kc.dir));
+      res.back().reused = true;
+      std::cerr << kc.label << " finished earlier: " << kc.dir << "/summary.json\n";
+      continue;
     }
+    res.push_back(runWheelCase(c, bed_path, kc.slip, kc.omega, kc.dir, resume, kc.label));
+    ++ran;
+    const double el = t_cases.seconds();
+    std::cerr << kc.label << " done in " << util::timeText(res.back().wall_s) << "; sweep about "
+              << util::timeText(el / ran * (ncase - k - 1)) << " left\n";
+  }
+  return writeWheelSweep(c, res, bed_path, t0.seconds());
+}
+
+int writeWheelSweep(const WheelRunConfig& c, const std::vector<CaseResult>& res, const std::string& bed_path,
+                    double wall_s) {
+  const int ncase = static_cast<int>(res.size());
   // Sweep table in the `interlock table` format (plot_sweep.py and `table` read it).
   TableConfig tc;
   tc.source = "dem";
@@ -270,9 +293,8 @@ int runWheelSweep(const WheelRunConfig& c, bool resume) {
         }
     util::writeFileAtomic(c.out_dir + "/rate_check.csv", rc.str());
   }
-  const double el = t0.seconds();
   std::printf("sweep of %d cases in %s (bed %s); wrote %s/sweep.csv, sweep.json, sweep.png\n", ncase,
-              util::timeText(el).c_str(), bed_path.c_str(), c.out_dir.c_str());
+              util::timeText(wall_s).c_str(), bed_path.c_str(), c.out_dir.c_str());
   return 0;
 }
 

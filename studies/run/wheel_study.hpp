@@ -31,6 +31,17 @@ CaseResult runWheelCase(const WheelRunConfig& c, const std::string& bed_path, do
 
 /// All slips x omegas of the config; writes the sweep outputs; returns 0.
 int runWheelSweep(const WheelRunConfig& c, bool resume);
+/// The cases of a wheel sweep (omegas x slips, in that order), their folders and labels.
+struct WheelCaseSpec {
+  double slip = 0, omega = 0;
+  std::string dir, label;
+};
+std::vector<WheelCaseSpec> wheelCases(const WheelRunConfig& c);
+/// A case counts as finished when it has a summary and no checkpoint.
+bool caseFinished(const std::string& dir);
+/// The sweep's table, plots and rate check from its case results (in wheelCases order).
+int writeWheelSweep(const WheelRunConfig& c, const std::vector<CaseResult>& res, const std::string& bed_path,
+                    double wall_s);
 
 /// Convergence checks at one slip: the baseline, then bed length, width and depth x1.5 (each a
 /// new bed of the same spec otherwise) and the time step x0.5, each varied once; writes

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "studies/sweep/farm.hpp"
 
+#include <signal.h>
 #include <sys/mman.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -72,11 +74,16 @@ class LocalFarm final : public Farm {
     std::fflush(stdout), std::fflush(stderr);
     std::cout.flush(), std::cerr.flush();
     const int nw = std::min(jobs_, n);
+    const pid_t parent = getpid();
     std::vector<pid_t> kids;
     for (int k = 0; k < nw; ++k) {
       const pid_t pid = fork();
       if (pid < 0) throw std::runtime_error("Farm: fork failed (too many processes?)");
       if (pid == 0) {
+        // A worker dies with its parent: a killed study must not leave workers writing into the
+        // folders its resumed run is about to use.
+        prctl(PR_SET_PDEATHSIG, SIGKILL);
+        if (getppid() != parent) _exit(1);  // the parent died before prctl took effect
         for (int i; (i = sh->next.fetch_add(1)) < n;) {
           if (!guarded(task, i, what)) sh->failed.fetch_add(1);
           progressLine(what, sh->done.fetch_add(1) + 1, n, t0);

@@ -45,10 +45,12 @@ void expectSameAnswer(const scenes::PairCase& pc, const Answer& p, const Answer&
   EXPECT_NEAR(p.c.depth_m, s.c.depth_m, 1e-12 * pc.size_m) << pc.tag;
   EXPECT_NEAR(p.c.normal.norm(), 1.0, 1e-12);
   EXPECT_NEAR(detail::projectedOverlap(A, B, p.c.normal), p.c.depth_m, 1e-12 * pc.size_m) << pc.tag;
-  // A unique minimum gives the same normal (ties, e.g. parallel faces, may pick another axis).
-  if (p.c.normal.dot(s.c.normal) > 1 - 1e-6) {
-    EXPECT_LT((p.c.point_m - s.c.point_m).norm(), 1e-9 * pc.size_m) << pc.tag;
-  }
+  // The point is the contract's for its normal (computed in A's frame: equal up to rounding).
+  const Vec3 want = detail::polytopeContactPoint(A, B, p.c.normal, p.c.depth_m);
+  EXPECT_LT((p.c.point_m - want).norm(), 1e-9 * pc.size_m) << pc.tag;
+  // Both follow the contract's tie rule, so the same normal unless two axes' overlaps differ by
+  // rounding only.
+  if (std::abs(p.c.depth_m - s.c.depth_m) == 0) EXPECT_GT(p.c.normal.dot(s.c.normal), 1 - 1e-9) << pc.tag;
 }
 }  // namespace
 

@@ -23,6 +23,9 @@ struct FileError : std::runtime_error {
 ///   INTERLOCK_TEST_FAIL_WRITE=NAME#N  that write fails as a full disk would (ENOSPC after half).
 /// Counted per process; NAME '*' matches every file.
 void writeFileAtomic(const std::string& path, const std::string& bytes);
+/// The whole file as bytes; empty if it cannot be read (the reader of the bytes names the file
+/// when they do not parse).
+std::string readFileBytes(const std::string& path);
 
 /// writeFileAtomic after creating the folders above `path`.
 void writeFileAtomicMakingFolders(const std::string& path, const std::string& bytes);

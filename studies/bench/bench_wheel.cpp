@@ -5,10 +5,8 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "bed/bedfile.hpp"
 #include "shapes/util/clock.hpp"
@@ -52,13 +50,6 @@ World::Profile minus(const World::Profile& a, const World::Profile& b) {
   d.mesh_queries = a.mesh_queries - b.mesh_queries;
   return d;
 }
-
-std::string readAll(const std::string& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 }  // namespace
 
 WheelBenchResult runWheelBench(const WheelBenchParams& p) {
@@ -84,7 +75,7 @@ WheelBenchResult runWheelBench(const WheelBenchParams& p) {
   std::unique_ptr<wheel::Rig> rig;
   // A warm state older than the bed was made on another bed: made again.
   if (fs::exists(warm) && fs::last_write_time(warm) >= fs::last_write_time(bed_path)) {
-    rig = wheel::Rig::resume(readAll(warm), warm, rp, p.threads);
+    rig = wheel::Rig::resume(util::readFileBytes(warm), warm, rp, p.threads);
   } else {
     auto b = bed::readBedFile(bed_path, p.threads);
     const json meta = json::parse(b.meta);

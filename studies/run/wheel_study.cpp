@@ -26,15 +26,6 @@ namespace interlock::studies {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-namespace {
-std::string readFile(const std::string& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-}  // namespace
-
 std::string caseFolder(double slip, double omega) {
   char b[64];
   std::snprintf(b, sizeof b, "slip_%+.3f_w%.2f", slip, omega);
@@ -112,7 +103,7 @@ CaseResult runWheelCase(const WheelRunConfig& c, const std::string& bed_path, do
   const util::Stopwatch t0;
   std::unique_ptr<wheel::Rig> rig;
   if (resume && fs::exists(ck)) {
-    rig = wheel::Rig::resume(readFile(ck), ck, p, c.threads);
+    rig = wheel::Rig::resume(util::readFileBytes(ck), ck, p, c.threads);
     std::cerr << label << " resuming from " << ck << " at t = " << rig->world().time() << " s\n";
   } else {
     auto b = bed::readBedFile(bed_path, c.threads);

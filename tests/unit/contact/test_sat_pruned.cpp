@@ -57,8 +57,9 @@ void expectSameAnswer(const scenes::PairCase& pc, const Answer& p, const Answer&
 TEST(PrunedSat, GivesTheUnprunedSeparatingAxisAnswerOnRandomPairs) {
   int hits = 0, misses = 0;
   // Seed 1005 holds a separated pair (gap along an edge-edge axis) that the pruned search alone
-  // calls a contact 1 % of the grain size deep: found by a search over 60 x 3,000 random pairs
-  // with the overlap certificate switched off. With it, the answer must be the reference's.
+  // calls a contact 1 % of the grain size deep: found by searching seeded sets of 3,000 random
+  // pairs with the overlap certificate switched off (the sixth set held it). With the
+  // certificate, the answer must be the reference's.
   for (std::uint64_t seed : {77, 1005}) {
     scenes::RandomPairConfig rc;
     rc.seed = seed;

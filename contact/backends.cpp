@@ -357,9 +357,7 @@ Status genericConvex(const ConvexBody& A, const ConvexBody& B, const Narrowphase
   // Warm start, exact and backend-independent: DEM pairs persist for many steps, and a direction
   // that separated (or was the normal of) the pair last step usually still separates it; a
   // negative projected overlap along any direction proves separation without running GJK.
-  if (opt.warm_dir && opt.warm_dir->squaredNorm() > 0 && opt.backend != Backend::Sat &&
-      projectedOverlap(A, B, opt.warm_dir->normalized()) < 0)
-    return Status::Ok;
+  if (opt.backend != Backend::Sat && warmDirSeparates(A, B, opt.warm_dir)) return Status::Ok;
   const Vec3 prev_dir = opt.warm_dir ? *opt.warm_dir : Vec3::Zero();
   if (opt.backend == Backend::CcdGjkEpa && (A.kind == ShapeKind::Ellipsoid || B.kind == ShapeKind::Ellipsoid))
     return ellipsoidQuery(A, B, opt, prev_dir, c, hit);

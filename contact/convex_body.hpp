@@ -61,6 +61,10 @@ Vec3 polytopeContactPoint(const ConvexBody& A, const ConvexBody& B, const Vec3& 
 Vec3 polytopeContactPointOf(const std::vector<Vec3>& VA, const std::vector<Vec3>& VB, const Vec3& n, double depth,
                             double L, const Vec3& origin);
 
+/// The warm start's exact early out: last step's direction `warm` (A -> B, any length; null or
+/// zero: none) proves the pair separated when the projections along it do not overlap.
+bool warmDirSeparates(const ConvexBody& A, const ConvexBody& B, const Vec3* warm);
+
 /// Overlap of the projections of A and B along unit n (A->B): h_A(n) + h_B(-n) [m]. The
 /// penetration depth is the minimum of this over all directions; a backend's normal is a valid
 /// minimum-translation direction iff its overlap equals the exact depth.

@@ -125,9 +125,7 @@ Status polyPoly(const ShapeRef& a, const Pose& Xa, const ShapeRef& b, const Pose
                 const NarrowphaseOptions& opt, Manifold& out) {
   if (!opt.analytic) return generic(a, Xa, b, Xb, opt, out);
   const detail::ConvexBody A(a, Xa), B(b, Xb);
-  if (opt.warm_dir && opt.warm_dir->squaredNorm() > 0 &&
-      detail::projectedOverlap(A, B, opt.warm_dir->normalized()) < 0)
-    return Status::Ok;
+  if (detail::warmDirSeparates(A, B, opt.warm_dir)) return Status::Ok;
   Contact c;
   bool hit = false;
   Vec3 sep;

@@ -58,6 +58,10 @@ double projectedOverlap(const ConvexBody& A, const ConvexBody& B, const Vec3& n)
   return n.dot(A.support(n, o)) - n.dot(B.support(-n, o));
 }
 
+bool warmDirSeparates(const ConvexBody& A, const ConvexBody& B, const Vec3* warm) {
+  return warm && warm->squaredNorm() > 0 && projectedOverlap(A, B, warm->normalized()) < 0;
+}
+
 Status satConvex(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& hit) {
   hit = false;
   const Vec3 origin = A.p;

@@ -190,18 +190,8 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
   const Vec3 p_A = polytopeContactPointOf(vA, vB, best, U, LA, Vec3::Zero());  // in A's frame
   const double tol = 1e-9 * std::max(LA, SB.boundingRadius());
   bool certified = insideWithin(nA, dA, p_A, tol) && insideWithin(nB, dB, p_A, tol);
-  if (!certified) {  // B's deepest vertex into A
-    int kb = 0;
-    for (int i = 1; i < static_cast<int>(vB.size()); ++i)
-      if (best.dot(vB[i]) < best.dot(vB[kb])) kb = i;
-    certified = insideWithin(nA, dA, vB[kb], tol);
-  }
-  if (!certified) {  // A's deepest vertex into B
-    int ka = 0;
-    for (int i = 1; i < static_cast<int>(vA.size()); ++i)
-      if (best.dot(vA[i]) > best.dot(vA[ka])) ka = i;
-    certified = insideWithin(nB, dB, vA[ka], tol);
-  }
+  if (!certified) certified = insideWithin(nA, dA, vB[argminDot(vB, best)], tol);   // B's deepest vertex into A
+  if (!certified) certified = insideWithin(nB, dB, vA[argminDot(vA, -best)], tol);  // A's deepest vertex into B
   if (!certified) {
     // Every edge pair: the exact decision (and the separating edge axis, if there is one).
     ++narrowphaseCounters().sat_fallbacks;

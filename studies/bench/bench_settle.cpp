@@ -10,6 +10,12 @@
 
 namespace interlock::studies {
 
+std::string stateHashHex(std::uint64_t h) {
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
 std::string SettleBenchResult::json() const { return nlohmann::json(*this).dump(); }
 
 SettleBenchResult runSettleBench(const scenes::SettleBoxParams& p, int steps) {
@@ -37,9 +43,7 @@ SettleBenchResult runSettleBench(const scenes::SettleBoxParams& p, int steps) {
   r.dt_s = w->dt();
   r.profile = w->profile();
   // The final state's hash: an optimisation that keeps the physics keeps this (bit for bit).
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(w->stateHash()));
-  r.state_hash = hex;
+  r.state_hash = stateHashHex(w->stateHash());
   return r;
 }
 

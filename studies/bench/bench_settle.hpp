@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
+#include <cstdint>
 #include <string>
 
 #include "bed/scenes.hpp"
@@ -18,5 +19,7 @@ struct SettleBenchResult {
   std::string json() const;
 };
 SettleBenchResult runSettleBench(const scenes::SettleBoxParams& p, int steps);
+/// World::stateHash() as the 16 hex digits the benchmarks print.
+std::string stateHashHex(std::uint64_t h);
 
 }  // namespace interlock::studies

@@ -8,10 +8,11 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "bed/bedfile.hpp"
+#include "bed/scenes.hpp"
 #include "shapes/util/clock.hpp"
 #include "shapes/util/files.hpp"
 #include "shapes/util/resources.hpp"
+#include "studies/bench/bench_settle.hpp"
 #include "studies/config/wheel_config.hpp"
 #include "studies/io/results_json.hpp"
 #include "studies/run/wheel_study.hpp"
@@ -19,7 +20,6 @@
 namespace interlock::studies {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
 
 std::string WheelBenchResult::json() const { return nlohmann::json(*this).dump(); }
 
@@ -55,12 +55,9 @@ World::Profile minus(const World::Profile& a, const World::Profile& b) {
 WheelBenchResult runWheelBench(const WheelBenchParams& p) {
   WheelRunConfig c = presetWheel("quick");
   // The shape comparison's matched beds: the quick box and layers, one volume-equivalent size.
-  if (p.shape == "sphere") c.bed_spec.grain.kind = bed::GrainKind::Sphere;
-  else if (p.shape == "trisphere") c.bed_spec.grain.kind = bed::GrainKind::TriSphere;
-  else if (p.shape == "polyhedron") c.bed_spec.grain.kind = bed::GrainKind::Polyhedron;
-  else throw std::invalid_argument("bench wheel: --shape must be sphere, trisphere or polyhedron (got '" + p.shape + "')");
+  c.bed_spec.grain.kind = scenes::grainKindFromName(p.shape);  // names the shapes it knows if not one
   // Polyhedra under the 70 GPa wheel need half the bed's step (studies/configs/sweep_shapes.yaml).
-  if (p.shape == "polyhedron") c.rig.dt_scale = 0.5;
+  if (c.bed_spec.grain.kind == bed::GrainKind::Polyhedron) c.rig.dt_scale = 0.5;
   c.threads = p.threads;
   c.out_dir = p.out_dir + "/" + p.shape;
   const std::string bed_path = ensureBed(c, true);
@@ -77,10 +74,7 @@ WheelBenchResult runWheelBench(const WheelBenchParams& p) {
   if (fs::exists(warm) && fs::last_write_time(warm) >= fs::last_write_time(bed_path)) {
     rig = wheel::Rig::resume(util::readFileBytes(warm), warm, rp, p.threads);
   } else {
-    auto b = bed::readBedFile(bed_path, p.threads);
-    const json meta = json::parse(b.meta);
-    rp.grain_size_m = meta["spec"]["grain"]["equivalent_diameter_m"];
-    rig = std::make_unique<wheel::Rig>(std::move(b.world), rp, meta["spec"]["length_m"], meta["spec"]["width_m"]);
+    rig = rigOnBed(bed_path, rp, p.threads);
     const util::Stopwatch sw;
     std::cerr << "bench wheel: driving the wheel " << warmup_s << " s (simulated) to the timed state " << warm << "\n";
     while (rig->progress() * rig->plannedTime() < warmup_s)
@@ -132,9 +126,7 @@ WheelBenchResult runWheelBench(const WheelBenchParams& p) {
   r.wheel_contacts = wheel / p.steps;
   r.peak_rss_mb = util::peakRssMb();
   if (!rig->samples().empty()) r.wheel_x_m = rig->samples().back().x_m, r.sinkage_m = rig->samples().back().sinkage_m;
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(w.stateHash()));
-  r.state_hash = hex;
+  r.state_hash = stateHashHex(w.stateHash());
   return r;
 }
 

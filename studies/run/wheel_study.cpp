@@ -51,13 +51,23 @@ CaseResult readCaseSummary(const std::string& dir) {
   return r;
 }
 
+std::string bedPath(const WheelRunConfig& c) { return c.bed_file.empty() ? c.out_dir + "/bed.ilbed" : c.bed_file; }
+
+std::unique_ptr<wheel::Rig> rigOnBed(const std::string& bed_path, wheel::RigParams p, int threads) {
+  auto b = bed::readBedFile(bed_path, threads);
+  const json meta = json::parse(b.meta);
+  const double L = meta["spec"]["length_m"], W = meta["spec"]["width_m"];
+  p.grain_size_m = meta["spec"]["grain"]["equivalent_diameter_m"];
+  return std::make_unique<wheel::Rig>(std::move(b.world), p, L, W);
+}
+
 std::string ensureBed(const WheelRunConfig& c, bool resume) {
   if (!c.bed_file.empty()) {
     bed::readBedFile(c.bed_file, 1);  // validate now: a bad file is named before any run starts
     return c.bed_file;
   }
   fs::create_directories(c.out_dir);
-  const std::string path = c.out_dir + "/bed.ilbed";
+  const std::string path = bedPath(c);
   const std::string want = json::parse(bedSpecJson(c.bed_spec)).dump();
   if (fs::exists(path)) {
     try {
@@ -106,11 +116,7 @@ CaseResult runWheelCase(const WheelRunConfig& c, const std::string& bed_path, do
     rig = wheel::Rig::resume(util::readFileBytes(ck), ck, p, c.threads);
     std::cerr << label << " resuming from " << ck << " at t = " << rig->world().time() << " s\n";
   } else {
-    auto b = bed::readBedFile(bed_path, c.threads);
-    const json meta = json::parse(b.meta);
-    const double L = meta["spec"]["length_m"], W = meta["spec"]["width_m"];
-    p.grain_size_m = meta["spec"]["grain"]["equivalent_diameter_m"];
-    rig = std::make_unique<wheel::Rig>(std::move(b.world), p, L, W);
+    rig = rigOnBed(bed_path, p, c.threads);
   }
   const double dt = rig->world().dt();
   std::cerr << label << ": " << rig->world().state().size() << " grains, " << rig->world().timeStepReport() << "; "

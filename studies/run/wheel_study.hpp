@@ -3,6 +3,7 @@
 /// interlock wheel: one run or a sweep of wheel runs on one bed, with outputs per run
 /// (series.csv, summary.json, VTK snapshots, timeseries.png, contacts.csv, fig8.png) and per
 /// sweep (sweep.csv, sweep.json in the `interlock table` format, sweep.png, a printed table).
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,11 @@ struct CaseResult {
 /// Loads the bed file, or prepares the bed spec once and caches it as <out>/bed.ilbed (reused
 /// when its stored spec equals this one). Returns the bed path.
 std::string ensureBed(const WheelRunConfig& c, bool resume = false);
+/// Where ensureBed puts (or finds) the bed: the config's bed file, else OUT/bed.ilbed.
+std::string bedPath(const WheelRunConfig& c);
+/// A rig for `p` on the bed file: the bed's box and grain size (for the sinkage band) from its
+/// metadata; slip and omega as set in `p`.
+std::unique_ptr<wheel::Rig> rigOnBed(const std::string& bed_path, wheel::RigParams p, int threads);
 
 /// Runs one case into `dir` (resuming from dir/checkpoint.ilck when resume is set).
 CaseResult runWheelCase(const WheelRunConfig& c, const std::string& bed_path, double slip, double omega,

@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "studies/sweep/wheel_jobs.hpp"
 
-#include <filesystem>
 #include <iostream>
 
 #include "shapes/util/clock.hpp"
@@ -9,22 +8,19 @@
 
 namespace interlock::studies {
 
-namespace fs = std::filesystem;
-
 int runWheelSweepJobs(const WheelRunConfig& c, bool resume) {
   if (c.jobs <= 1 || c.stop_after_steps > 0) return runWheelSweep(c, resume);
   const util::Stopwatch t0;
   auto farm = Farm::make(c.jobs);
   // The bed in a worker too: the parent must not start OpenMP before it forks the case workers
   // (farm.hpp). One bed, so it gets every core.
-  std::string bed_path;
   {
     WheelRunConfig b = c;
     b.threads = c.threads * farm->workers();
     if (farm->run(1, [&](int) { return !ensureBed(b, resume).empty(); }, "bed") > 0)
       throw std::runtime_error("interlock wheel: the bed could not be prepared (see the message above)");
   }
-  bed_path = c.bed_file.empty() ? c.out_dir + "/bed.ilbed" : c.bed_file;
+  const std::string bed_path = bedPath(c);  // what the worker's ensureBed returned
   const auto cases = wheelCases(c);
   if (farm->root())
     std::cerr << "interlock wheel: " << cases.size() << " cases on " << farm->describe() << ", " << c.threads

@@ -6,7 +6,7 @@ add_library(interlock_studies
             io/measured.cpp io/results_json.cpp
             run/bed_study.cpp run/wheel_study.cpp run/triaxial_study.cpp
             sweep/farm.cpp sweep/sweep.cpp sweep/wheel_jobs.cpp
-            calibrate/calibrate.cpp
+            calibrate/calibrate.cpp converge/converge.cpp verdict/verdict.cpp stats/realisations.cpp
             diagnose/diagnose.cpp diagnose/simulate.cpp diagnose/score.cpp diagnose/decide.cpp diagnose/verify.cpp
             diagnose/report.cpp
             table/table.cpp

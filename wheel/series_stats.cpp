@@ -67,13 +67,13 @@ double betaI(double a, double b, double x) {
   return 1 - front * cf(b, a, 1 - x) / b;
 }
 
+}  // namespace
+
 double studentTCdf(double t, double dof) {
   const double x = dof / (dof + t * t);
   const double tail = 0.5 * betaI(0.5 * dof, 0.5, x);
   return t >= 0 ? 1 - tail : tail;
 }
-
-}  // namespace
 
 double integratedAutocorrTime(const std::vector<double>& y) {
   const int n = static_cast<int>(y.size());

@@ -52,6 +52,8 @@ struct SeriesTrend {
 };
 SeriesTrend seriesTrend(const std::vector<double>& x, const std::vector<double>& y);
 
+/// Cumulative distribution of Student's t (dof > 0, may be fractional).
+double studentTCdf(double t, double dof);
 /// Quantile of Student's t distribution (p in (0, 1), dof > 0; dof may be fractional).
 double studentTQuantile(double p, double dof);
 

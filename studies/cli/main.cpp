@@ -21,6 +21,8 @@
 #include "studies/run/wheel_study.hpp"
 #include "studies/sweep/sweep.hpp"
 #include "studies/calibrate/calibrate.hpp"
+#include "studies/converge/converge.hpp"
+#include "studies/verdict/verdict.hpp"
 #include "studies/diagnose/diagnose.hpp"
 #include "studies/config/yaml_check.hpp"
 #include "studies/bench/scorecard_json.hpp"
@@ -185,6 +187,26 @@ int main(int argc, char** argv) {
   cal->add_option("--jobs", cal_jobs, "cases at once on this machine (ignored under mpirun)");
   cal->add_option("--threads", cal_threads, "OpenMP threads per case");
   cal->add_option("--out", cal_out, "output folder (default: the config's)");
+
+  auto* cv = app.add_subcommand("converge", "one factor at a time: does changing it move DP and sinkage beyond max(5 %, 2 SE)?");
+  std::string cv_cfg, cv_out;
+  int cv_jobs = 0, cv_threads = 0;
+  cv->add_option("CONFIG", cv_cfg, "convergence config (YAML); see studies/configs/converge_quick.yaml")->required();
+  cv->add_option("--jobs", cv_jobs, "cases at once on this machine (ignored under mpirun)");
+  cv->add_option("--threads", cv_threads, "OpenMP threads per case");
+  cv->add_option("--out", cv_out, "output folder (default: the config's)");
+  bool cv_report = false;
+  cv->add_flag("--report", cv_report, "run nothing: analyse the cases finished so far");
+
+  auto* vd = app.add_subcommand("verdict", "the shape question: matched beds per column, realisations, low-slip differences with intervals");
+  std::string vd_cfg, vd_out;
+  int vd_jobs = 0, vd_threads = 0;
+  vd->add_option("CONFIG", vd_cfg, "verdict config (YAML); see studies/configs/verdict_quick.yaml")->required();
+  vd->add_option("--jobs", vd_jobs, "cases at once on this machine (ignored under mpirun)");
+  vd->add_option("--threads", vd_threads, "OpenMP threads per case");
+  vd->add_option("--out", vd_out, "output folder (default: the config's)");
+  bool vd_report = false;
+  vd->add_flag("--report", vd_report, "run nothing: analyse the cases finished so far");
 
   // interlock diagnose: what the baseline gets wrong against measured data, the cause, the gain
   // (studies/diagnose/diagnose.hpp). Self-contained like triaxial below.
@@ -410,6 +432,18 @@ int main(int argc, char** argv) {
       util::writeFileAtomic(sy_out, studies::measuredCsv(d));
       std::printf("wrote %s: %zu slips\n", sy_out.c_str(), d.points.size());
       return 0;
+    }
+    if (*vd) {
+      auto c = studies::loadVerdictConfig(vd_cfg);
+      if (!vd_out.empty()) c.out_dir = vd_out;
+      c.report_only = vd_report;
+      return studies::runVerdict(c, vd_jobs, vd_threads);
+    }
+    if (*cv) {
+      auto c = studies::loadConvergeConfig(cv_cfg);
+      if (!cv_out.empty()) c.out_dir = cv_out;
+      c.report_only = cv_report;
+      return studies::runConverge(c, cv_jobs, cv_threads);
     }
     if (*cal) {
       auto c = studies::loadCalibrationConfig(cal_cfg);

@@ -1,0 +1,161 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Realisation statistics (studies/stats/realisations.hpp) and the convergence study's checks
+// (studies/converge/converge.hpp): intervals that cover the known difference of synthetic
+// realisations at their stated level, and a planted change the check must flag.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "studies/converge/converge.hpp"
+#include "studies/stats/realisations.hpp"
+#include "studies/sweep/sweep.hpp"
+
+using namespace interlock::studies;
+
+namespace {
+// One model's realisations: true mean mu, bed-to-bed offset sd sb, each run's window error sd se
+// (reported as its within-run SE with 30 dof, as a run of ~30 independent samples).
+struct Runs {
+  std::vector<double> x, se, dof;
+};
+Runs draw(SeededGauss& g, double mu, double sb, double se, int n) {
+  Runs r;
+  for (int k = 0; k < n; ++k) r.x.push_back(mu + sb * g() + se * g()), r.se.push_back(se), r.dof.push_back(30);
+  return r;
+}
+// Fraction of trials whose 95 % interval of a - b holds the true difference.
+double coverage(int n, double sb, double se, bool pooled, int groups, std::uint64_t seed, double* reject0 = nullptr) {
+  SeededGauss g(seed);
+  const int trials = 3000;
+  const double mu_a = 12, mu_b = 5;
+  int hit = 0, rejected = 0;
+  for (int t = 0; t < trials; ++t) {
+    const Runs a = draw(g, mu_a, sb, se, n), b = draw(g, mu_b, sb, se, n);
+    stats::Estimate ea, eb;
+    if (pooled) {
+      // The converge study's pool: `groups` models at one slip, equal realisation variance.
+      stats::Pool p;
+      p.add(a.x, a.se), p.add(b.x, b.se);
+      for (int k = 2; k < groups; ++k) {
+        const Runs o = draw(g, 0, sb, se, n);
+        p.add(o.x, o.se);
+      }
+      ea = stats::estimateOf(a.x, p, a.se, a.dof), eb = stats::estimateOf(b.x, p, b.se, b.dof);
+    } else {
+      ea = stats::estimateOf(a.x, a.se, a.dof), eb = stats::estimateOf(b.x, b.se, b.dof);
+    }
+    const auto d = stats::differenceOf(ea, eb);
+    hit += d.lo <= mu_a - mu_b && mu_a - mu_b <= d.hi;
+    // Null: b against a second draw of the same model.
+    const Runs c = draw(g, mu_b, sb, se, n);
+    const auto d0 = stats::differenceOf(stats::estimateOf(c.x, c.se, c.dof), eb);
+    rejected += d0.p < 0.05;
+  }
+  if (reject0) *reject0 = static_cast<double>(rejected) / trials;
+  return static_cast<double>(hit) / trials;
+}
+}  // namespace
+
+TEST(Realisations, DifferenceIntervalCoversTheTrueDifferenceBetweenRealisations) {
+  // Bed-to-bed scatter 3x the window error: the realisations' own spread must carry it.
+  for (int n : {2, 3, 5}) {
+    double rej = 0;
+    const double cov = coverage(n, 6, 2, false, 2, 100 + n, &rej);
+    std::printf("[coverage] own variance, n = %d, sb/se = 3: 95 %% interval covers %.3f, p < 0.05 under the null %.3f\n",
+                n, cov, rej);
+    EXPECT_GT(cov, 0.93) << n;
+    EXPECT_LT(cov, 0.985) << n;
+    EXPECT_LT(rej, 0.07) << n;
+  }
+}
+
+TEST(Realisations, PooledVarianceOverModelsCoversWithItsDegreesOfFreedom) {
+  const double cov = coverage(2, 6, 2, true, 8, 7);
+  std::printf("[coverage] pooled over 8 models, n = 2, sb/se = 3: covers %.3f\n", cov);
+  EXPECT_GT(cov, 0.93);
+  EXPECT_LT(cov, 0.975);
+}
+
+TEST(Realisations, SingleRunIntervalIsRightOnlyWithoutBedScatter) {
+  // One run: the window SE alone. Without bed scatter it covers; with it, it must not claim to.
+  const double cov_clean = coverage(1, 0, 2, false, 2, 11);
+  const double cov_scatter = coverage(1, 6, 2, false, 2, 12);
+  std::printf("[coverage] one run each: covers %.3f without bed scatter, %.3f with sb/se = 3\n", cov_clean, cov_scatter);
+  EXPECT_GT(cov_clean, 0.93);
+  EXPECT_LT(cov_clean, 0.97);
+  EXPECT_LT(cov_scatter, 0.6);
+  SeededGauss g(3);
+  const Runs a = draw(g, 0, 0, 2, 1);
+  EXPECT_FALSE(stats::estimateOf(a.x, a.se, a.dof).between);
+}
+
+TEST(Realisations, AgreeingRealisationsAreNoMorePreciseThanTheirWindows) {
+  const auto e = stats::estimateOf({10.0, 10.0, 10.0}, {2.0, 2.0, 2.0}, {30, 30, 30});
+  EXPECT_DOUBLE_EQ(e.var_run, 4.0);
+  EXPECT_NEAR(e.se(), 2.0 / std::sqrt(3.0), 1e-12);
+  EXPECT_TRUE(e.between);
+}
+
+namespace {
+VariantResult variant(const std::string& name, const std::vector<std::pair<double, double>>& slip_dp, double sink_m) {
+  VariantResult v;
+  v.name = name;
+  for (const auto& [s, dp] : slip_dp) {
+    CaseResult k;
+    k.slip = s, k.omega_rad_s = 2;
+    k.summary.dp_N = dp, k.summary.dp_se_N = 0.5, k.summary.n_eff_dp = 20;
+    k.summary.sinkage_m = sink_m, k.summary.sinkage_se_m = 2e-4, k.summary.n_eff_sinkage = 20;
+    k.summary.steady = true;
+    v.cases.push_back(k);
+  }
+  return v;
+}
+}  // namespace
+
+TEST(Converge, APlantedChangeIsFlaggedAndNoChangeIsNot) {
+  ConvergeConfig c;
+  c.slips = {0.1, 0.3};
+  c.realisations = 2;
+  c.levels = {{ConvergeFactor::BedWidth, 1.5}, {ConvergeFactor::TimeStep, 0.5}};
+  // Two realisations each; bed scatter about 1 N. Width moves DP by +12 N at 0.3; dt moves nothing.
+  std::vector<VariantResult> res = {
+      variant("baseline-s1", {{0.1, 6.0}, {0.3, 29.0}}, 0.005), variant("baseline-s2", {{0.1, 7.2}, {0.3, 30.1}}, 0.0052),
+      variant("w-s1", {{0.1, 6.3}, {0.3, 41.5}}, 0.0051),        variant("w-s2", {{0.1, 7.0}, {0.3, 41.9}}, 0.0050),
+      variant("dt-s1", {{0.1, 6.1}, {0.3, 29.4}}, 0.0050),       variant("dt-s2", {{0.1, 7.4}, {0.3, 29.8}}, 0.0051)};
+  const std::vector<std::string> lv = {"baseline", "baseline", "bed_width-x1.5", "bed_width-x1.5", "time_step-x0.5",
+                                       "time_step-x0.5"};
+  const auto R = analyseConvergence(c, lv, res);
+  ASSERT_EQ(R.rows.size(), 6u);
+  for (const auto& row : R.rows) {
+    if (row.level == "bed_width-x1.5" && row.slip == 0.3) {
+      EXPECT_NEAR(row.ddp.diff.d, 41.7 - 29.55, 1e-9);
+      EXPECT_FALSE(row.ddp.pass);
+    }
+    if (row.level == "time_step-x0.5") {
+      EXPECT_TRUE(row.ddp.pass) << row.slip;
+      EXPECT_TRUE(row.dsinkage.pass) << row.slip;
+    }
+  }
+  ASSERT_EQ(R.factors.size(), 2u);
+  EXPECT_EQ(R.factors[0].first, "bed_width");
+  EXPECT_FALSE(R.factors[0].second);
+  EXPECT_TRUE(R.factors[1].second);
+}
+
+TEST(Converge, LevelNamesAreFolderNamesAndTheBaselineIsRefused) {
+  EXPECT_EQ((ConvergeLevel{ConvergeFactor::GrainSize, 0.67}.name()), "grain_size-x0.67");
+  EXPECT_EQ((ConvergeLevel{ConvergeFactor::StartX, 0.05}.name()), "start_x+0.05");
+  EXPECT_THROW(convergeFactorFromName("bed_size"), std::invalid_argument);
+}
+
+TEST(Converge, DriveTimeLengthensTheBedByTheFastestCasesExtraTravel) {
+  WheelRunConfig b = presetWheel("quick");
+  b.slips = {0.1, 0.3};
+  b.omegas = {2};
+  YAML::Node node;
+  const YAML::Node set = convergeSet({ConvergeFactor::DriveTime, 2}, b, node);
+  const double v = b.rig.geometry.radius_m * 2 * (1 - 0.1);
+  EXPECT_NEAR(set["rig"]["drive_time_s"].as<double>(), 2 * b.rig.drive_time_s, 1e-12);
+  EXPECT_NEAR(set["bed"]["bed"]["length_m"].as<double>(), b.bed_spec.length_m + v * b.rig.drive_time_s, 1e-12);
+}

@@ -29,6 +29,7 @@ void RigParams::validate(const std::string& where) const {
   need(fz_tolerance > 0 && fz_tolerance < 1, "fz_tolerance must be in (0, 1)");
   need(min_independent_samples >= 2, "min_independent_samples must be >= 2");
   need(margin_m > 0 && start_x_m >= 0, "margin_m must be > 0 and start_x_m >= 0");
+  need(lane_y_m >= 0, "lane_y_m must be >= 0 (0: the middle of the bed)");
   need(dt_scale > 0.05 && dt_scale <= 1, "dt_scale must be in (0.05, 1]");
   wheel_material.validate(where + ": wheel material");
   grain_contact.applied(laws::Material{}).validate(where + ": grain_contact");
@@ -81,12 +82,15 @@ Rig::Rig(std::unique_ptr<World> bed, const RigParams& p, double L, double W) : p
     throw std::invalid_argument("rig: start_x_m + margin_m leave no travel in a bed of length " + std::to_string(L));
   // Highest grain top under the wheel's footprint: the wheel starts 0.5 mm above it.
   double top = -std::numeric_limits<double>::infinity();
-  const double hw = 0.5 * p_.geometry.width_m;
+  const double hw = 0.5 * p_.geometry.width_m, y0 = p_.laneY(W);
+  if (y0 - hw <= 0 || y0 + hw >= W)
+    throw std::invalid_argument("rig: the wheel's lane (lane_y_m " + std::to_string(y0) + " m, half-width " +
+                                std::to_string(hw) + " m) does not fit in a bed " + std::to_string(W) + " m wide");
   for (int iy = 0; iy < ny; ++iy)
     for (int ix = 0; ix < nx; ++ix) {
       const double x = (ix + 0.5) * L / nx, y = (iy + 0.5) * W / ny;
       const double z = surface_.z[iy * nx + ix];
-      if (std::abs(x - x0) <= 0.5 * p_.geometry.radius_m && std::abs(y - 0.5 * W) <= hw) {
+      if (std::abs(x - x0) <= 0.5 * p_.geometry.radius_m && std::abs(y - y0) <= hw) {
         const double dx = x - x0, dz = rout - std::sqrt(std::max(0.0, rout * rout - dx * dx));
         top = std::max(top, z - dz);  // the rim curves up away from its lowest point
       }
@@ -102,7 +106,7 @@ Rig::Rig(std::unique_ptr<World> bed, const RigParams& p, double L, double W) : p
   MeshWall mw;
   mw.name = "wheel";
   mw.mesh = mesh;
-  mw.X.position_m = Vec3(x0, 0.5 * W, top + rout + 5e-4);
+  mw.X.position_m = Vec3(x0, y0, top + rout + 5e-4);
   mw.material = w_->addMaterial(p_.wheel_material);
   if (p_.dt_scale != 1.0) w_->setTimeStep(w_->dt() * p_.dt_scale);
   mesh_ = w_->addMesh(mw);
@@ -125,7 +129,8 @@ double Rig::driveFactor(double tr) const {
 
 double Rig::undisturbedSurface(double x) const {
   const double d = p_.grain_size_m, hw = 0.5 * p_.geometry.width_m;
-  return surface_.meanIn(x - d, x + d, 0.5 * W_ - hw, 0.5 * W_ + hw);
+  const double y0 = p_.laneY(W_);
+  return surface_.meanIn(x - d, x + d, y0 - hw, y0 + hw);
 }
 
 void Rig::stepOnce() {

@@ -63,6 +63,10 @@ struct RigParams {
   /// the wheel hardly advances; with the back wall close that soil jams and a grain is crushed.
   double start_x_m = 0;
   double startX() const { return start_x_m > 0 ? start_x_m : margin_m; }
+  /// The wheel's mid-plane across the bed (0: the middle of the box). Lanes: parallel tracks of
+  /// one wide bed, each a realisation of its own patch of soil.
+  double lane_y_m = 0;
+  double laneY(double bed_width_m) const { return lane_y_m > 0 ? lane_y_m : 0.5 * bed_width_m; }
   double output_interval_s = 0.005;
   /// Dashpot c on the bounce (c = 1000 N s/m is about a third of critical for 11 kg on a bed of
   /// ~2e5 N/m). A plain dashpot to the carriage would carry c x sinkage rate of the load (35 N at

@@ -96,7 +96,7 @@ WheelRunConfig loadWheelConfig(const Reader& r, const std::string& path) {
   if (r.has("rig")) {
     const Reader g = r.child("rig");
     g.onlyKeys({"slips", "omegas_rad_s", "load_N", "ramp_time_s", "spinup_time_s", "drive_time_s", "margin_m",
-                "start_x_m", "output_interval_s", "vertical_damping_Ns_m", "damping_window_s", "steady_fraction", "batches",
+                "start_x_m", "lane_y_m", "output_interval_s", "vertical_damping_Ns_m", "damping_window_s", "steady_fraction", "batches",
                 "dt_scale", "fz_tolerance", "min_independent_samples"});
     if (g.has("batches"))
       g.fail("batches", "is no longer used: standard errors now come from the integrated autocorrelation time of the "
@@ -110,6 +110,7 @@ WheelRunConfig loadWheelConfig(const Reader& r, const std::string& path) {
     p.drive_time_s = g.number("drive_time_s", 1e-3, 1000, "s", p.drive_time_s);
     p.margin_m = g.number("margin_m", 1e-3, 100, "m", p.margin_m);
     p.start_x_m = g.number("start_x_m", 0, 100, "m (0: margin_m)", p.start_x_m);
+    p.lane_y_m = g.number("lane_y_m", 0, 100, "m (0: the middle of the bed)", p.lane_y_m);
     p.output_interval_s = g.number("output_interval_s", 1e-5, 10, "s", p.output_interval_s);
     p.vertical_damping_Ns_m = g.number("vertical_damping_Ns_m", 0, 1e6, "N s/m", p.vertical_damping_Ns_m);
     p.damping_window_s = g.number("damping_window_s", 1e-4, 10, "s", p.damping_window_s);

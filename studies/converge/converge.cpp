@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -274,6 +275,7 @@ void writeOutputs(const ConvergeConfig& c, const ConvergeResult& R, double wall_
     md << "| " << f << " | " << (ok ? "yes" : "**no**") << " |\n";
     J["factors"][f] = ok;
   }
+  std::filesystem::create_directories(c.out_dir);
   util::writeFileAtomic(c.out_dir + "/converge.csv", csv.str());
   util::writeFileAtomic(c.out_dir + "/converge.json", J.dump(2) + "\n");
   util::writeFileAtomic(c.out_dir + "/converge.md", md.str());

@@ -54,7 +54,7 @@ VerdictConfig loadVerdictConfig(const std::string& path) {
     const std::string key = "columns." + std::to_string(k);
     if (!cs[k].IsMap()) r.fail(key, "expected {name: NAME, set: {...}, realisations: N}");
     const Reader v(r.file(), cs[k], key + ".");
-    v.onlyKeys({"name", "set", "realisations"});
+    v.onlyKeys({"name", "set", "realisations", "lanes", "slips"});
     VerdictColumn col;
     col.name = v.text("name");
     if (!validName(col.name))
@@ -66,6 +66,19 @@ VerdictConfig loadVerdictConfig(const std::string& path) {
     if (col.set["bed"].IsMap() && col.set["bed"]["bed"].IsMap() && col.set["bed"]["bed"]["seed"])
       v.fail("set", "bed.bed.seed: the realisations choose the seeds; remove it from the column");
     col.realisations = static_cast<int>(v.number("realisations", 1, 100, "(count)", 0));
+    if (v.has("slips")) {
+      col.slips = v.numbers("slips", -0.999, 1, "(slip)");
+      for (double x : col.slips)
+        if (std::none_of(c.slips.begin(), c.slips.end(), [&](double y) { return std::abs(x - y) < 1e-9; }))
+          v.fail("slips", "slip " + num(x, "%g") + " is not in the study's slips (a column runs a subset of them)");
+    }
+    if (v.has("lanes")) {
+      if (v.has("realisations")) v.fail("lanes", "give lanes or realisations, not both (each lane is one realisation)");
+      col.lanes_y_m = v.numbers("lanes", 1e-3, 100, "m (the wheel's mid-plane across the bed)");
+      if (col.lanes_y_m.size() < 2) v.fail("lanes", "give at least two lanes: one lane is one realisation");
+      col.realisations = static_cast<int>(col.lanes_y_m.size());
+      if (col.set["rig"].IsMap() && col.set["rig"]["lane_y_m"]) v.fail("set", "rig.lane_y_m: the lanes set it; remove it");
+    }
     c.columns.push_back(col);
   }
   auto known = [&](const std::string& n) {
@@ -255,7 +268,16 @@ void writeVerdict(const VerdictConfig& c, const VerdictResult& R, double wall_s,
       }
     md << "\n";
   }
-  md << "\n\\* not steady in at least one realisation.\n\n## Differences\n\n| a − b | slip | dDP [N] | interval | p | "
+  md << "\n\\* not steady in at least one realisation.\n\n## Spread of one realisation\n\nThe standard "
+        "deviation of one realisation's DP [N] and sinkage [mm] (degrees of freedom): between realisations "
+        "(beds of new seeds, or lanes of one bed), or † a single run's window SE.\n\n| column | slip | DP sd | sinkage sd |\n"
+        "|---|---|---|---|\n";
+  for (const auto& col : R.columns)
+    for (const auto& p : col.points)
+      md << "| " << col.name << " | " << num(p.slip, "%g") << " | " << num(std::sqrt(p.dp.var_run), "%.2f") << " ("
+         << num(p.dp.dof, "%.0f") << ")" << (p.dp.between ? "" : "†") << " | "
+         << num(1e3 * std::sqrt(p.sinkage.var_run), "%.2f") << (p.sinkage.between ? "" : "†") << " |\n";
+  md << "\n## Differences\n\n| a − b | slip | dDP [N] | interval | p | "
         "dsinkage [mm] | interval |\n|---|---|---|---|---|---|---|\n";
   for (const auto& pr : R.pairs)
     for (const auto& q : pr.points)
@@ -263,6 +285,7 @@ void writeVerdict(const VerdictConfig& c, const VerdictResult& R, double wall_s,
          << num(q.dp.se, "%.1f") << " | [" << signedNum(q.dp.lo) << ", " << signedNum(q.dp.hi) << "] | "
          << num(q.dp.p, "%.3f") << " | " << signedNum(1e3 * q.sinkage.d) << " | [" << signedNum(1e3 * q.sinkage.lo)
          << ", " << signedNum(1e3 * q.sinkage.hi) << "] |\n";
+  std::filesystem::create_directories(c.out_dir);
   util::writeFileAtomic(c.out_dir + "/verdict.csv", csv.str());
   util::writeFileAtomic(c.out_dir + "/differences.csv", dcsv.str());
   util::writeFileAtomic(c.out_dir + "/verdict.json", J.dump(2) + "\n");
@@ -292,11 +315,14 @@ int runVerdict(VerdictConfig c, int jobs_override, int threads_override) {
   for (const auto& col : c.columns) {
     const int n = col.realisations > 0 ? col.realisations : c.realisations;
     for (int k = 0; k < n; ++k) {
-      const std::uint64_t seed = b0.cfg.bed_spec.seed + static_cast<std::uint64_t>(k);
+      const bool lanes = !col.lanes_y_m.empty();
+      const std::uint64_t seed = b0.cfg.bed_spec.seed + static_cast<std::uint64_t>(lanes ? 0 : k);
       YAML::Node s = YAML::Clone(col.set);
       s["bed"]["bed"]["seed"] = seed;
-      s["rig"]["slips"] = c.slips;
-      plan.variants.push_back(makeVariant(c.source, c.base, col.name + "-s" + std::to_string(seed), s));
+      if (lanes) s["rig"]["lane_y_m"] = col.lanes_y_m[k];
+      s["rig"]["slips"] = col.slips.empty() ? c.slips : col.slips;
+      const std::string vname = col.name + (lanes ? "-l" + std::to_string(k + 1) : "-s" + std::to_string(seed));
+      plan.variants.push_back(makeVariant(c.source, c.base, vname, s));
       if (threads > 0) plan.variants.back().cfg.threads = threads;
       column_of.push_back(col.name);
     }
@@ -313,10 +339,16 @@ int runVerdict(VerdictConfig c, int jobs_override, int threads_override) {
   for (auto& col : R.columns) {
     int beds = 0;
     double grain_steps = 0;
+    std::vector<std::string> seen;  // lanes share one bed: count it once
     for (std::size_t v = 0; v < plan.variants.size(); ++v) {
       if (column_of[v] != col.name) continue;
       const auto& V = plan.variants[v];
-      try {
+      if (std::find(seen.begin(), seen.end(), V.bed_dir) == seen.end()) try {
+        seen.push_back(V.bed_dir);
+        if (!std::filesystem::exists(V.bed_dir + "/bed.json")) {
+          std::cerr << "interlock verdict: the bed of " << V.name << " is not prepared yet (" << V.bed_dir << ")\n";
+          continue;
+        }
         const json b = json::parse(util::readFileBytes(V.bed_dir + "/bed.json"));
         col.bed_packing += b["report"]["packing"].get<double>(), ++beds;
         if (col.grains == 0) col.grains = b["report"]["grains"].get<int>();

@@ -14,6 +14,7 @@
 ///     - {name: sphere, set: {bed: {grain: {shape: sphere}}}}
 ///     - {name: trisphere}
 ///     - {name: polyhedron, set: {bed: {grain: {shape: polyhedron}}, rig: {dt_scale: 0.5}}, realisations: 1}
+///     - {name: lanes, set: {bed: {bed: {width_m: 0.66}}}, lanes: [0.11, 0.33, 0.55]}   # one wide bed
 ///   compare: [[polyhedron, trisphere], [trisphere, sphere]]
 ///   low_slip_max: 0.3                 # the verdict's slips
 ///   level: 0.95                       # of the intervals
@@ -37,6 +38,10 @@ struct VerdictColumn {
   std::string name;
   YAML::Node set;
   int realisations = 0;  ///< 0: the config's
+  /// Non-empty: the realisations are lanes of one bed (the base's seed), the wheel's mid-plane at
+  /// these y [m] (rig.lane_y_m), instead of beds of new seeds.
+  std::vector<double> lanes_y_m;
+  std::vector<double> slips;  ///< empty: the config's (a costly column may run fewer)
 };
 
 struct VerdictConfig {

@@ -159,3 +159,79 @@ TEST(Converge, DriveTimeLengthensTheBedByTheFastestCasesExtraTravel) {
   EXPECT_NEAR(set["rig"]["drive_time_s"].as<double>(), 2 * b.rig.drive_time_s, 1e-12);
   EXPECT_NEAR(set["bed"]["bed"]["length_m"].as<double>(), b.bed_spec.length_m + v * b.rig.drive_time_s, 1e-12);
 }
+
+#include <filesystem>
+#include <fstream>
+
+#include "studies/verdict/verdict.hpp"
+
+namespace {
+// Column `name`'s realisations: DP = dp(slip) + offset_k, one VariantResult per realisation.
+std::vector<VariantResult> column(const std::string& name, double shift, const std::vector<double>& offsets) {
+  std::vector<VariantResult> out;
+  for (std::size_t k = 0; k < offsets.size(); ++k) {
+    std::vector<std::pair<double, double>> pts;
+    for (double s : {0.0, 0.1, 0.3, 0.7}) pts.push_back({s, 20 * s + shift + offsets[k]});
+    out.push_back(variant(name + "-s" + std::to_string(k + 1), pts, 0.005 + 1e-4 * offsets[k]));
+  }
+  return out;
+}
+VerdictConfig twoColumns() {
+  VerdictConfig c;
+  c.slips = {0, 0.1, 0.3, 0.7};
+  c.columns = {{"angular", YAML::Node(), 3, {}, {}}, {"round", YAML::Node(), 3, {}, {}}};
+  c.compare = {{"angular", "round"}};
+  return c;
+}
+}  // namespace
+
+TEST(Verdict, APlantedLowSlipGainIsReportedWithItsInterval) {
+  // Angular grains pull 8 N more at every slip; realisation offsets of about 1 N.
+  auto res = column("angular", 8, {-1.0, 0.2, 0.9});
+  for (auto& v : column("round", 0, {0.7, -0.8, 0.1})) res.push_back(v);
+  const std::vector<std::string> col = {"angular", "angular", "angular", "round", "round", "round"};
+  const VerdictConfig c = twoColumns();
+  const auto R = analyseVerdict(c, col, res);
+  ASSERT_EQ(R.pairs.size(), 1u);
+  const auto& P = R.pairs[0];
+  ASSERT_EQ(P.points.size(), 4u);
+  for (const auto& q : P.points) {
+    EXPECT_NEAR(q.dp.d, 8 + (0.1 / 3) - 0.0, 1e-9);  // mean offsets 0.0333 and 0.0
+    EXPECT_GT(q.dp.lo, 0);
+    EXPECT_LT(q.dp.lo, q.dp.d);
+    EXPECT_GT(q.dp.hi, q.dp.d);
+  }
+  EXPECT_NE(P.sentence.find("angular raises DP at every one of them"), std::string::npos) << P.sentence;
+  EXPECT_EQ(P.sentence.find("i = 0.7"), std::string::npos) << "0.7 is above low_slip_max: " << P.sentence;
+}
+
+TEST(Verdict, NoPlantedDifferenceIsNotCalledAGain) {
+  auto res = column("angular", 0, {-1.0, 0.2, 0.9});
+  for (auto& v : column("round", 0, {0.7, -0.8, 0.1})) res.push_back(v);
+  const std::vector<std::string> col = {"angular", "angular", "angular", "round", "round", "round"};
+  const auto R = analyseVerdict(twoColumns(), col, res);
+  EXPECT_NE(R.pairs[0].sentence.find("no difference is resolved"), std::string::npos) << R.pairs[0].sentence;
+}
+
+TEST(Verdict, ConfigErrorsNameTheFieldAndTheFix) {
+  const auto dir = std::filesystem::temp_directory_path() / "interlock_verdict_cfg";
+  std::filesystem::create_directories(dir);
+  auto load = [&](const std::string& body) {
+    const auto p = (dir / "v.yaml").string();
+    std::ofstream(p) << "preset: quick\n" << body;
+    try {
+      loadVerdictConfig(p);
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(load("columns: [{name: a}]\n").find("at least two columns"), std::string::npos);
+  EXPECT_NE(load("columns: [{name: a}, {name: b, lanes: [0.1, 0.3], realisations: 2}]\n").find("lanes or realisations"),
+            std::string::npos);
+  EXPECT_NE(load("columns: [{name: a}, {name: b}]\ncompare: [[a, c]]\n").find("compare.0"), std::string::npos);
+  EXPECT_NE(load("slips: [0.1]\ncolumns: [{name: a}, {name: b, slips: [0.3]}]\n").find("not in the study's slips"),
+            std::string::npos);
+  EXPECT_NE(load("columns: [{name: a, set: {bed: {bed: {seed: 4}}}}, {name: b}]\n").find("seed"), std::string::npos);
+  EXPECT_EQ(load("columns: [{name: a}, {name: b, lanes: [0.11, 0.33]}]\n"), "no error");
+}

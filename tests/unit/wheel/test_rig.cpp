@@ -208,3 +208,22 @@ TEST(RigGrainContact, OverridesActOnGrainMaterialsOnlyAndBindTheCheckpoint) {
   q.grain_contact.friction = -1;
   EXPECT_THROW(q.validate("test"), std::invalid_argument);
 }
+
+TEST(RigLanes, TheWheelRunsOnItsLaneAndALaneOffTheBedIsRefused) {
+  auto make = [](double lane) {
+    RigParams p;
+    p.geometry.cleats = 0;
+    p.geometry.segments = 48;
+    p.ramp_time_s = 0.02, p.spinup_time_s = 0.01, p.drive_time_s = 0.02;
+    p.margin_m = 0.1;
+    p.lane_y_m = lane;
+    return std::make_unique<Rig>(scenes::makeRigidSlab(0.6, 0.3, 0.02, 0.8, 2e-5), p, 0.6, 0.3);
+  };
+  EXPECT_DOUBLE_EQ(make(0)->world().mesh(0).X.position_m.y(), 0.15);  // 0: the middle of the bed
+  auto r = make(0.09);  // the 0.16 m wheel 10 mm from the y = 0 wall
+  EXPECT_DOUBLE_EQ(r->world().mesh(r->meshIndex()).X.position_m.y(), 0.09);
+  r->advance(100);
+  EXPECT_DOUBLE_EQ(r->world().mesh(r->meshIndex()).X.position_m.y(), 0.09);  // lateral motion is fixed
+  EXPECT_THROW(make(0.07), std::invalid_argument);   // would cross the wall at y = 0
+  EXPECT_THROW(make(0.25), std::invalid_argument);   // ... or the one at y = 0.3
+}

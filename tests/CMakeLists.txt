@@ -127,3 +127,9 @@ foreach(t ${INTERLOCK_FUZZ_TARGETS})
   set_tests_properties(fuzz_corpus.${t}_inputs_give_named_errors_never_crashes PROPERTIES LABELS regression
     ENVIRONMENT "INTERLOCK_FUZZ_TARGET=${t};OMP_WAIT_POLICY=PASSIVE")
 endforeach()
+
+# The lab-data spread sensitivity (studies/calibrate/spread_sensitivity.py): its chi-square
+# p-value's size and power on synthetic residuals. Debian's python3 (setup.sh installs it).
+add_test(NAME studies.spread_sensitivity_pvalue_has_its_size
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/unit/studies/test_spread_sensitivity.py)
+set_tests_properties(studies.spread_sensitivity_pvalue_has_its_size PROPERTIES LABELS unit)

@@ -133,3 +133,8 @@ endforeach()
 add_test(NAME studies.spread_sensitivity_pvalue_has_its_size
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/unit/studies/test_spread_sensitivity.py)
 set_tests_properties(studies.spread_sensitivity_pvalue_has_its_size PROPERTIES LABELS unit)
+# interlock verdict and converge end to end on a tiny case: realisations by seed and by lane,
+# intervals, --report, shared beds, bad configs named (~1 min on 2 cores).
+add_test(NAME cli.verdict_converge_realisations_and_bad_configs COMMAND ${CMAKE_COMMAND}
+  -DCMD=${CLI} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/verdict_case -P ${CMAKE_CURRENT_SOURCE_DIR}/verdict_cli_case.cmake)
+set_tests_properties(cli.verdict_converge_realisations_and_bad_configs PROPERTIES LABELS regression TIMEOUT 900)

@@ -237,8 +237,9 @@ void writeVerdict(const VerdictConfig& c, const VerdictResult& R, double wall_s,
      << "realisations on beds of new seeds; means with standard errors from the realisations' spread (one "
         "realisation: its own window's SE, which misses the bed-to-bed scatter, marked †). Differences: "
      << num(100 * c.level, "%.0f")
-     << " % Welch intervals, each column its own variance. Wall " << util::timeText(wall_s) << " on " << farm
-     << ".\n\n## Verdict\n\n";
+     << " % Welch intervals, each column its own variance. "
+     << (c.report_only ? "Report of the cases finished so far (--report)" : "Wall " + util::timeText(wall_s) + " on " + farm)
+     << "; each column's own cost is under Columns.\n\n## Verdict\n\n";
   for (const auto& pr : R.pairs) md << "- " << pr.sentence << "\n";
   md << "\n## Columns\n\n| column | realisations | bed packing | grains | bed core-h | cases core-h | µs per grain-step |\n"
         "|---|---|---|---|---|---|---|\n";

@@ -78,7 +78,7 @@ set_tests_properties(cli.wheel_resume_and_bad_configs PROPERTIES LABELS regressi
 # interlock sweep: local, 2-job and `mpirun -n 2` runs give the same cases; reruns keep finished
 # cases; bad sweep configs are named.
 add_test(NAME cli.sweep_parallel_mpi_resume_and_bad_configs COMMAND ${CMAKE_COMMAND}
-  -DCMD=${CLI} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/sweep_case -DMPIEXEC=${INTERLOCK_MPIEXEC}
+  -DCMD=${CLI} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/sweep_case -DMPIEXEC=${INTERLOCK_MPIEXEC} -DFIX=${FIX}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli_case.cmake)
 set_tests_properties(cli.sweep_parallel_mpi_resume_and_bad_configs PROPERTIES LABELS regression)
 # interlock diagnose end to end on a tiny bed: outputs, shared runs, bad input named.
@@ -136,5 +136,5 @@ set_tests_properties(studies.spread_sensitivity_pvalue_has_its_size PROPERTIES L
 # interlock verdict and converge end to end on a tiny case: realisations by seed and by lane,
 # intervals, --report, shared beds, bad configs named (~1 min on 2 cores).
 add_test(NAME cli.verdict_converge_realisations_and_bad_configs COMMAND ${CMAKE_COMMAND}
-  -DCMD=${CLI} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/verdict_case -P ${CMAKE_CURRENT_SOURCE_DIR}/verdict_cli_case.cmake)
+  -DCMD=${CLI} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/verdict_case -DFIX=${FIX} -P ${CMAKE_CURRENT_SOURCE_DIR}/verdict_cli_case.cmake)
 set_tests_properties(cli.verdict_converge_realisations_and_bad_configs PROPERTIES LABELS regression TIMEOUT 900)

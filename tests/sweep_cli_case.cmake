@@ -3,20 +3,10 @@
 #    case series (which worker ran a case changes nothing);
 #  - a rerun keeps finished cases and runs only the missing one;
 #  - bad sweep configs name the file, the variant and the field.
-# -DCMD=interlock -DWORK=folder [-DMPIEXEC=mpirun]
+# -DCMD=interlock -DWORK=folder -DFIX=tests/regression/fixtures [-DMPIEXEC=mpirun]
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
-file(WRITE ${WORK}/wheel.yaml "preset: quick
-bed:
-  preset: quick
-  bed: {name: tiny, length_m: 0.24, width_m: 0.1, depth_m: 0.03, layers: 1, closed_loop: false, seed: 3}
-  grain: {shape: sphere, equivalent_diameter_m: 0.01}
-wheel: {radius_m: 0.05, width_m: 0.06, cleats: 12, cleat_height_m: 0.003, segments: 48}
-rig: {slips: [0.3], load_N: 20, ramp_time_s: 0.02, spinup_time_s: 0.01, drive_time_s: 0.04, margin_m: 0.06, start_x_m: 0.06,
-      output_interval_s: 0.002, vertical_damping_Ns_m: 100}
-output: {checkpoint_every_s: 0, vtk_snapshots: 0}
-threads: 1
-")
+configure_file(${FIX}/tiny_sphere_wheel.yaml ${WORK}/wheel.yaml COPYONLY)
 file(WRITE ${WORK}/sweep.yaml "base: wheel.yaml
 slips: [0.1, 0.5]
 variants:

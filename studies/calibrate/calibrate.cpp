@@ -101,9 +101,7 @@ int runCalibration(CalibrationConfig c, int jobs_override, int threads_override)
   if (threads_override > 0) c.threads = threads_override;
   const MeasuredData meas = readMeasured(c.measured_path);
   auto farm = Farm::make(c.jobs);
-  int threads = c.threads;
-  if (threads == 0 && farm->workers() > 1 && farm->describe().find("MPI") == std::string::npos)
-    threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / farm->workers());
+  const int threads = farm->threadsPerCase(c.threads);
   const util::Stopwatch t0;
   // Stage 1: the grid at the fit slips.
   SweepPlan plan;

@@ -48,6 +48,23 @@ namespace {
   std::cout.flush();
   std::exit(rc);
 }
+/// The flags every farm-run study shares (sweep, calibrate, converge, verdict): its config, the
+/// output folder, jobs and threads, and (where the study has it) --report.
+struct FarmFlags {
+  std::string cfg, out;
+  int jobs = 0, threads = 0;
+  bool report = false;
+};
+CLI::App* addFarmCommand(CLI::App& app, const std::string& name, const std::string& help, const std::string& config_help,
+                         FarmFlags& f, const std::string& report_help = "") {
+  auto* c = app.add_subcommand(name, help);
+  c->add_option("CONFIG", f.cfg, config_help)->required();
+  c->add_option("--jobs", f.jobs, "cases at once on this machine (default: the config's; ignored under mpirun)");
+  c->add_option("--threads", f.threads, "OpenMP threads per case");
+  c->add_option("--out", f.out, "output folder (default: the config's)");
+  if (!report_help.empty()) c->add_flag("--report", f.report, report_help);
+  return c;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -153,15 +170,10 @@ int main(int argc, char** argv) {
                "convergence checks at the first slip: bed length, width, depth x1.5 and dt x0.5, each once");
 
   // interlock sweep / calibrate: many wheel cases over a task farm (local jobs or mpirun ranks).
-  auto* sw = app.add_subcommand("sweep", "wheel cases (variants x slips) in parallel or under mpirun; resumable; one report");
-  std::string sw_cfg, sw_out;
-  int sw_jobs = 0, sw_threads = 0;
-  sw->add_option("CONFIG", sw_cfg, "sweep config (YAML); see studies/configs/sweep_shapes.yaml")->required();
-  sw->add_option("--jobs", sw_jobs, "cases at once on this machine (default: the config's; ignored under mpirun)");
-  sw->add_option("--threads", sw_threads, "OpenMP threads per case");
-  sw->add_option("--out", sw_out, "output folder (default: the config's)");
-  bool sw_report = false;
-  sw->add_flag("--report", sw_report, "run nothing: write the tables, plot and report from the cases finished so far");
+  FarmFlags swf, calf, cvf, vdf;
+  auto* sw = addFarmCommand(app, "sweep", "wheel cases (variants x slips) in parallel or under mpirun; resumable; one report",
+                            "sweep config (YAML); see studies/configs/sweep_shapes.yaml", swf,
+                            "run nothing: write the tables, plot and report from the cases finished so far");
   auto* sy = app.add_subcommand("synth-data", "synthetic measured data (CSV) from a finished sweep variant plus seeded noise");
   std::string sy_dir, sy_out, sy_source, sy_soil = "DEM bed of the sweep's config", sy_wheel;
   double sy_dp_sd = 2.0, sy_sink_sd_mm = 1.0, sy_tq_sd = 0;
@@ -180,33 +192,15 @@ int main(int argc, char** argv) {
   sy->add_option("--soil", sy_soil, "soil text for the header");
   sy->add_option("--wheel", sy_wheel, "wheel text for the header");
   sy->add_option("--out", sy_out, "CSV to write")->required();
-  auto* cal = app.add_subcommand("calibrate", "grid over packing x friction against measured data, then prediction at the other slips");
-  std::string cal_cfg, cal_out;
-  int cal_jobs = 0, cal_threads = 0;
-  cal->add_option("CONFIG", cal_cfg, "calibration config (YAML); see studies/configs/calibrate_quick.yaml")->required();
-  cal->add_option("--jobs", cal_jobs, "cases at once on this machine (ignored under mpirun)");
-  cal->add_option("--threads", cal_threads, "OpenMP threads per case");
-  cal->add_option("--out", cal_out, "output folder (default: the config's)");
-
-  auto* cv = app.add_subcommand("converge", "one factor at a time: does changing it move DP and sinkage beyond max(5 %, 2 SE)?");
-  std::string cv_cfg, cv_out;
-  int cv_jobs = 0, cv_threads = 0;
-  cv->add_option("CONFIG", cv_cfg, "convergence config (YAML); see studies/configs/converge_quick.yaml")->required();
-  cv->add_option("--jobs", cv_jobs, "cases at once on this machine (ignored under mpirun)");
-  cv->add_option("--threads", cv_threads, "OpenMP threads per case");
-  cv->add_option("--out", cv_out, "output folder (default: the config's)");
-  bool cv_report = false;
-  cv->add_flag("--report", cv_report, "run nothing: analyse the cases finished so far");
-
-  auto* vd = app.add_subcommand("verdict", "the shape question: matched beds per column, realisations, low-slip differences with intervals");
-  std::string vd_cfg, vd_out;
-  int vd_jobs = 0, vd_threads = 0;
-  vd->add_option("CONFIG", vd_cfg, "verdict config (YAML); see studies/configs/verdict_quick.yaml")->required();
-  vd->add_option("--jobs", vd_jobs, "cases at once on this machine (ignored under mpirun)");
-  vd->add_option("--threads", vd_threads, "OpenMP threads per case");
-  vd->add_option("--out", vd_out, "output folder (default: the config's)");
-  bool vd_report = false;
-  vd->add_flag("--report", vd_report, "run nothing: analyse the cases finished so far");
+  auto* cal = addFarmCommand(app, "calibrate", "grid over packing x friction against measured data, then prediction at the other slips",
+                             "calibration config (YAML); see studies/configs/calibrate_quick.yaml", calf);
+  auto* cv = addFarmCommand(app, "converge", "one factor at a time: does changing it move DP and sinkage beyond max(5 %, 2 SE)?",
+                            "convergence config (YAML); see studies/configs/converge_quick.yaml", cvf,
+                            "run nothing: analyse the cases finished so far");
+  auto* vd = addFarmCommand(app, "verdict",
+                            "the shape question: matched beds per column, realisations, low-slip differences with intervals",
+                            "verdict config (YAML); see studies/configs/verdict_quick.yaml", vdf,
+                            "run nothing: analyse the cases finished so far");
 
   // interlock diagnose: what the baseline gets wrong against measured data, the cause, the gain
   // (studies/diagnose/diagnose.hpp). Self-contained like triaxial below.
@@ -394,10 +388,10 @@ int main(int argc, char** argv) {
     }
     if (*bd) return studies::runBed(bedSpec(), bed_out, bed_resume);
     if (*sw) {
-      auto plan = studies::loadSweepConfig(sw_cfg);
-      if (!sw_out.empty()) plan.out_dir = sw_out;
-      plan.report_only = sw_report;
-      return studies::runSweep(plan, sw_jobs, sw_threads);
+      auto plan = studies::loadSweepConfig(swf.cfg);
+      if (!swf.out.empty()) plan.out_dir = swf.out;
+      plan.report_only = swf.report;
+      return studies::runSweep(plan, swf.jobs, swf.threads);
     }
     if (*sy) {
       if (sy_variants.empty()) sy_variants = {"base"};
@@ -434,21 +428,21 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*vd) {
-      auto c = studies::loadVerdictConfig(vd_cfg);
-      if (!vd_out.empty()) c.out_dir = vd_out;
-      c.report_only = vd_report;
-      return studies::runVerdict(c, vd_jobs, vd_threads);
+      auto c = studies::loadVerdictConfig(vdf.cfg);
+      if (!vdf.out.empty()) c.out_dir = vdf.out;
+      c.report_only = vdf.report;
+      return studies::runVerdict(c, vdf.jobs, vdf.threads);
     }
     if (*cv) {
-      auto c = studies::loadConvergeConfig(cv_cfg);
-      if (!cv_out.empty()) c.out_dir = cv_out;
-      c.report_only = cv_report;
-      return studies::runConverge(c, cv_jobs, cv_threads);
+      auto c = studies::loadConvergeConfig(cvf.cfg);
+      if (!cvf.out.empty()) c.out_dir = cvf.out;
+      c.report_only = cvf.report;
+      return studies::runConverge(c, cvf.jobs, cvf.threads);
     }
     if (*cal) {
-      auto c = studies::loadCalibrationConfig(cal_cfg);
-      if (!cal_out.empty()) c.out_dir = cal_out;
-      return studies::runCalibration(c, cal_jobs, cal_threads);
+      auto c = studies::loadCalibrationConfig(calf.cfg);
+      if (!calf.out.empty()) c.out_dir = calf.out;
+      return studies::runCalibration(c, calf.jobs, calf.threads);
     }
     if (*wh) {
       if (!wh_cfg.empty() && !wh_preset.empty()) throw std::invalid_argument("give a CONFIG or --preset, not both");

@@ -287,9 +287,7 @@ int runConverge(ConvergeConfig c, int jobs_override, int threads_override) {
   if (jobs_override > 0) c.jobs = jobs_override;
   if (threads_override > 0) c.threads = threads_override;
   auto farm = Farm::make(c.jobs);
-  int threads = c.threads;
-  if (threads == 0 && farm->workers() > 1 && farm->describe().find("MPI") == std::string::npos)
-    threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / farm->workers());
+  const int threads = farm->threadsPerCase(c.threads);
   const util::Stopwatch t0;
   // The base resolved once: the levels scale its values.
   const SweepVariant b0 = makeVariant(c.source, c.base, "baseline", YAML::Node(YAML::NodeType::Map));

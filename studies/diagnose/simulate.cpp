@@ -117,9 +117,7 @@ Simulation simulate(const DiagnoseConfig& c, const util::Stopwatch& t0) {
 
   S.farm = Farm::make(c.jobs);
   const auto& farm = S.farm;
-  int threads = c.threads;
-  if (threads == 0 && farm->workers() > 1 && farm->describe().find("MPI") == std::string::npos)
-    threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / farm->workers());
+  const int threads = farm->threadsPerCase(c.threads);
 
   // The runs: baseline realisations, then every candidate level, all at the measured slips and load.
   SweepPlan& plan = S.plan;

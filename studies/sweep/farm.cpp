@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "shapes/util/clock.hpp"
@@ -25,6 +26,13 @@
 #endif
 
 namespace interlock::studies {
+
+int Farm::threadsPerCase(int configured) const {
+  if (configured > 0) return configured;
+  if (workers() > 1 && describe().find("MPI") == std::string::npos)
+    return std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / workers());
+  return 0;
+}
 
 namespace {
 

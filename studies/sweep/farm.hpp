@@ -25,6 +25,9 @@ class Farm {
   virtual bool root() const = 0;
   virtual int workers() const = 0;
   virtual std::string describe() const = 0;
+  /// OpenMP threads per case: `configured` when > 0; else, when several local jobs share this
+  /// machine, their share of its cores; else 0 (each case keeps its config's).
+  int threadsPerCase(int configured) const;
   /// MPI when this process was started by mpirun with more than one rank (and the build has
   /// MPI), else local processes (`jobs` at once; 1: in this process, no fork).
   static std::unique_ptr<Farm> make(int jobs);

@@ -575,9 +575,7 @@ int runSweep(SweepPlan plan, int jobs_override, int threads_override) {
   if (threads_override > 0) plan.threads = threads_override;
   auto farm = Farm::make(plan.jobs);
   // Several local jobs share the cores: unless told, each case gets its share of them.
-  int threads = plan.threads;
-  if (threads == 0 && farm->root() && farm->workers() > 1 && farm->describe().find("MPI") == std::string::npos)
-    threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / farm->workers());
+  const int threads = farm->threadsPerCase(plan.threads);
   for (auto& v : plan.variants)
     if (threads > 0) v.cfg.threads = threads;
   planBeds(plan);

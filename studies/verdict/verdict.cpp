@@ -300,9 +300,7 @@ int runVerdict(VerdictConfig c, int jobs_override, int threads_override) {
   if (jobs_override > 0) c.jobs = jobs_override;
   if (threads_override > 0) c.threads = threads_override;
   auto farm = Farm::make(c.jobs);
-  int threads = c.threads;
-  if (threads == 0 && farm->workers() > 1 && farm->describe().find("MPI") == std::string::npos)
-    threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / farm->workers());
+  const int threads = farm->threadsPerCase(c.threads);
   const util::Stopwatch t0;
   const SweepVariant b0 = makeVariant(c.source, c.base, "base", YAML::Node(YAML::NodeType::Map));
   if (!b0.cfg.bed_file.empty())

@@ -291,7 +291,8 @@ int runConverge(ConvergeConfig c, int jobs_override, int threads_override) {
   const util::Stopwatch t0;
   // The base resolved once: the levels scale its values.
   const SweepVariant b0 = makeVariant(c.source, c.base, "baseline", YAML::Node(YAML::NodeType::Map));
-  const WheelRunConfig& B = b0.cfg;
+  WheelRunConfig B = b0.cfg;
+  B.slips = c.slips;  // the study's slips, not the base's: the drive-time level sizes its bed for them
   for (const auto& l : c.levels)
     if (!B.bed_file.empty() && l.factor != ConvergeFactor::TimeStep)
       throw ConfigError(c.source + ": factors: " + convergeFactorName(l.factor) +

@@ -329,6 +329,7 @@ std::unique_ptr<World> prepareBed(const BedSpec& spec, BedReport& rep, const Pro
                                   const LayerCheckpoints& ck) {
   spec.validate("bed '" + spec.name + "'");
   const util::Stopwatch t0;
+  const double cpu0 = util::processCpuSeconds();
   const double d = spec.grain.size.d_m;
   const int per_layer = spec.grainsPerLayer();
   const double sample = d / 8;
@@ -471,6 +472,7 @@ std::unique_ptr<World> prepareBed(const BedSpec& spec, BedReport& rep, const Pro
   rep.simulated_s = w->time();
   rep.steps = w->stepCount();
   rep.wall_s = t0.seconds();
+  rep.cpu_s = util::processCpuSeconds() - cpu0;
   rep.peak_rss_mb = util::peakRssMb();
   return w;
 }

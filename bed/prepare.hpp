@@ -102,6 +102,7 @@ struct BedReport {
   double d_mean_m = 0;            ///< mean volume-equivalent diameter
   int grains = 0;
   double wall_s = 0, simulated_s = 0;
+  double cpu_s = 0;               ///< CPU seconds of the preparing process, all threads (0: not measured)
   long steps = 0;
   double peak_rss_mb = 0;
   bool reached = true;

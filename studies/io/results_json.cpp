@@ -43,7 +43,7 @@ namespace interlock::bed {
 namespace {
 INTERLOCK_JSON_FIELDS(LayerReport, layer, grains, loose_packing, friction, packing, trials, reached, note)
 INTERLOCK_JSON_FIELDS(BedReport, layers, packing, surface_mean_m, surface_std_m, coordination, d_mean_m, grains,
-                      wall_s, simulated_s, steps, peak_rss_mb, reached)
+                      wall_s, cpu_s, simulated_s, steps, peak_rss_mb, reached)
 INTERLOCK_JSON_FIELDS(TriaxialResult, shape, grains, d_m, dt_s, strain_rate_per_s, inertial_number, confining_Pa,
                       friction, prep_friction, settled_packing, initial_packing, iso_reached, iso_stress_error,
                       initial_coordination, sigma3_max_deviation, peak_phi_deg, peak_stress_ratio, peak_strain,
@@ -81,7 +81,7 @@ void from_json(const json& j, World::Profile& p) { fieldsFromJson(j, p); }
 
 namespace interlock::studies {
 namespace {
-INTERLOCK_JSON_FIELDS(CaseResult, grains, steps, wall_s, peak_rss_mb)
+INTERLOCK_JSON_FIELDS(CaseResult, grains, steps, wall_s, cpu_s, peak_rss_mb)
 INTERLOCK_JSON_FIELDS(SettleBenchResult, shape, particles, steps, threads, dt_s, setup_s, wall_s, particle_steps_per_s,
                       dense_particle_steps_per_s, contacts_per_particle, peak_rss_mb, state_hash)
 INTERLOCK_JSON_FIELDS(WheelBenchResult, shape, backend, grains, threads, slip, dt_s, warmup_s, warmup_steps, steps,

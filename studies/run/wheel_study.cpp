@@ -111,6 +111,7 @@ CaseResult runWheelCase(const WheelRunConfig& c, const std::string& bed_path, do
   p.omega_rad_s = omega;
   const std::string ck = dir + "/checkpoint.ilck";
   const util::Stopwatch t0;
+  const double cpu0 = util::processCpuSeconds();
   std::unique_ptr<wheel::Rig> rig;
   if (resume && fs::exists(ck)) {
     rig = wheel::Rig::resume(util::readFileBytes(ck), ck, p, c.threads);
@@ -158,6 +159,7 @@ CaseResult runWheelCase(const WheelRunConfig& c, const std::string& bed_path, do
   r.slip = slip, r.omega_rad_s = omega, r.dir = dir;
   r.summary = rig->summary();
   r.wall_s = t0.seconds();
+  r.cpu_s = util::processCpuSeconds() - cpu0;
   r.peak_rss_mb = util::peakRssMb();
   r.steps = rig->stepsTaken();
   r.grains = static_cast<int>(rig->world().state().size());

@@ -16,6 +16,7 @@ struct CaseResult {
   double slip, omega_rad_s;
   wheel::Summary summary;
   double wall_s = 0, peak_rss_mb = 0;
+  double cpu_s = 0;  ///< CPU seconds of its process over this run of the case, all threads (0: not measured)
   long steps = 0;
   int grains = 0;
   std::string dir;

@@ -208,7 +208,7 @@ void writeVerdict(const VerdictConfig& c, const VerdictResult& R, double wall_s,
   for (const auto& col : R.columns) {
     json jc = {{"name", col.name},           {"realisations", col.realisations}, {"bed_packing", col.bed_packing},
                {"grains", col.grains},       {"bed_core_h", col.bed_core_s / 3600}, {"case_core_h", col.case_core_s / 3600},
-               {"us_per_grain_step", col.us_per_grain_step}};
+               {"us_per_grain_step", col.us_per_grain_step}, {"cost_is_cpu_time", col.cost_measured}};
     for (const auto& p : col.points) {
       csv << col.name << "," << p.slip << "," << p.dp.n << "," << p.dp.mean << "," << p.dp.se() << "," << p.sinkage.mean
           << "," << p.sinkage.se() << "," << p.torque.mean << "," << p.torque.se() << "," << p.dp.between << ","
@@ -246,7 +246,10 @@ void writeVerdict(const VerdictConfig& c, const VerdictResult& R, double wall_s,
   for (const auto& col : R.columns)
     md << "| " << col.name << " | " << col.realisations << " | " << num(col.bed_packing, "%.4f") << " | " << col.grains
        << " | " << num(col.bed_core_s / 3600, "%.3f") << " | " << num(col.case_core_s / 3600, "%.3f") << " | "
-       << num(col.us_per_grain_step, "%.2f") << " |\n";
+       << num(col.us_per_grain_step, "%.2f") << (col.cost_measured ? "" : " ‡") << " |\n";
+  if (std::any_of(R.columns.begin(), R.columns.end(), [](const ColumnResult& x) { return !x.cost_measured; }))
+    md << "\n‡ from wall time x threads (runs written before CPU time was recorded): an upper bound "
+          "whenever other processes shared the cores.\n";
   md << "\n## DP [N] and sinkage [mm] per slip\n\n| slip |";
   for (const auto& col : R.columns) md << " DP " << col.name << " |";
   for (const auto& col : R.columns) md << " sinkage " << col.name << " |";
@@ -351,12 +354,17 @@ int runVerdict(VerdictConfig c, int jobs_override, int threads_override) {
         const json b = json::parse(util::readFileBytes(V.bed_dir + "/bed.json"));
         col.bed_packing += b["report"]["packing"].get<double>(), ++beds;
         if (col.grains == 0) col.grains = b["report"]["grains"].get<int>();
-        col.bed_core_s += b["report"]["wall_s"].get<double>() * V.cfg.threads;  // ensureBed prepares on the case's threads
+        // CPU seconds where the bed measured them; else its wall time on the case's threads (an
+        // upper bound when other processes shared the cores).
+        const double cpu = b["report"].value("cpu_s", 0.0);
+        col.bed_core_s += cpu > 0 ? cpu : b["report"]["wall_s"].get<double>() * V.cfg.threads;
+        col.cost_measured = col.cost_measured && cpu > 0;
       } catch (const std::exception& e) {
         std::cerr << "interlock verdict: no bed report for " << V.name << " (" << e.what() << ")\n";
       }
       for (const auto& k : res[v].cases) {
-        col.case_core_s += k.wall_s * V.cfg.threads;
+        col.case_core_s += k.cpu_s > 0 ? k.cpu_s : k.wall_s * V.cfg.threads;
+        col.cost_measured = col.cost_measured && k.cpu_s > 0;
         grain_steps += static_cast<double>(k.steps) * k.grains;
       }
     }

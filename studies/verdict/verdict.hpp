@@ -72,6 +72,8 @@ struct ColumnResult {
   int grains = 0;                   ///< of its first bed
   double bed_core_s = 0, case_core_s = 0;  ///< wall x threads, summed
   double us_per_grain_step = 0;            ///< cases' core time per grain-step [us]
+  /// Costs are CPU seconds (else wall x threads: an upper bound when processes shared the cores).
+  bool cost_measured = true;
 };
 struct PairPoint {
   double slip = 0;

@@ -18,9 +18,10 @@ columns:
   # instead of two (the one thing besides the sizes that differs: a confound, stated as such)
   - {name: broad, set: {bed: {grain: {distribution: uniform, spread: 2}, bed: {layers: 1}}}, realisations: 2}
   # realisations the other way: three lanes of one bed three times as wide (0.66 m; each lane
-  # 0.22 m, the quick box's width), at the three regimes' slips. The outer lanes have a wall
-  # 0.11 m from the wheel's mid-plane as the quick box has; the middle lane has soil either side.
-  - {name: trisphere-lanes, set: {bed: {bed: {width_m: 0.66}}}, lanes: [0.11, 0.33, 0.55], slips: [0.1, 0.3, 0.7]}
+  # 0.22 m, the quick box's width), at the two low slips the question is about. The outer lanes
+  # have a wall 0.11 m from the wheel's mid-plane as the quick box has; the middle lane has soil
+  # either side.
+  - {name: trisphere-lanes, set: {bed: {bed: {width_m: 0.66}}}, lanes: [0.11, 0.33, 0.55], slips: [0.1, 0.3]}
 compare: [[polyhedron, trisphere], [trisphere, sphere], [broad, trisphere], [trisphere-lanes, trisphere]]
 low_slip_max: 0.3
 level: 0.95

@@ -200,11 +200,13 @@ ConvergeResult analyseConvergence(const ConvergeConfig& c, const std::vector<std
   }
   for (const auto& l : c.levels) {
     const std::string f = convergeFactorName(l.factor);
-    auto it = std::find_if(R.factors.begin(), R.factors.end(), [&](const auto& p) { return p.first == f; });
-    if (it == R.factors.end()) R.factors.push_back({f, true}), it = R.factors.end() - 1;
+    auto it = std::find_if(R.factors.begin(), R.factors.end(), [&](const auto& x) { return x.name == f; });
+    if (it == R.factors.end()) R.factors.push_back({f}), it = R.factors.end() - 1;
     for (const auto& row : R.rows)
-      if (row.level == l.name())
-        it->second = it->second && row.complete == c.realisations && row.ddp.pass && row.dsinkage.pass;
+      if (row.level == l.name()) {
+        it->complete = it->complete && row.complete == c.realisations;
+        if (row.complete > 0) it->pass = it->pass && row.ddp.pass && row.dsinkage.pass;
+      }
   }
   return R;
 }
@@ -231,8 +233,9 @@ void writeOutputs(const ConvergeConfig& c, const ConvergeResult& R, double wall_
      << fmt(100 * c.relative) << " % of the baseline, " << fmt(c.se_factor)
      << " SE of the change). SEs are between realisations, pooled over the variants of a slip "
         "(each its own mean); with one realisation they are the runs' own window SEs and miss the "
-        "bed-to-bed scatter. Wall "
-     << util::timeText(wall_s) << " on " << farm << ".\n\n"
+        "bed-to-bed scatter. "
+     << (c.report_only ? "Report of the cases finished so far (--report)" : "Wall " + util::timeText(wall_s) + " on " + farm)
+     << ".\n\n"
      << "| variant | slip | DP [N] | dDP [N] (allowed) | sinkage [mm] | dsinkage [mm] (allowed) | steady | grains | wall [s] |\n"
      << "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& row : R.rows) {
@@ -271,9 +274,11 @@ void writeOutputs(const ConvergeConfig& c, const ConvergeResult& R, double wall_
     md << b;
   }
   md << "\n| factor | converged at these levels |\n|---|---|\n";
-  for (const auto& [f, ok] : R.factors) {
-    md << "| " << f << " | " << (ok ? "yes" : "**no**") << " |\n";
-    J["factors"][f] = ok;
+  for (const auto& f : R.factors) {
+    md << "| " << f.name << " | "
+       << (!f.pass ? "**no**: a level moved DP or sinkage" : f.complete ? "yes" : "not yet: some cases have not finished")
+       << " |\n";
+    J["factors"][f.name] = f.converged();
   }
   std::filesystem::create_directories(c.out_dir);
   util::writeFileAtomic(c.out_dir + "/converge.csv", csv.str());

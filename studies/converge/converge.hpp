@@ -81,7 +81,13 @@ struct ConvergeRow {
 };
 struct ConvergeResult {
   std::vector<ConvergeRow> rows;
-  std::vector<std::pair<std::string, bool>> factors;  ///< factor name, converged at every level and slip
+  struct Factor {
+    std::string name;
+    bool complete = true;  ///< every level's realisations finished at every slip
+    bool pass = true;      ///< every finished level within the allowance at every slip
+    bool converged() const { return complete && pass; }
+  };
+  std::vector<Factor> factors;
 };
 
 /// Pools, per slip, every variant's realisations (the realisation variance taken equal across

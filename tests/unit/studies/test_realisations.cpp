@@ -138,9 +138,10 @@ TEST(Converge, APlantedChangeIsFlaggedAndNoChangeIsNot) {
     }
   }
   ASSERT_EQ(R.factors.size(), 2u);
-  EXPECT_EQ(R.factors[0].first, "bed_width");
-  EXPECT_FALSE(R.factors[0].second);
-  EXPECT_TRUE(R.factors[1].second);
+  EXPECT_EQ(R.factors[0].name, "bed_width");
+  EXPECT_FALSE(R.factors[0].converged());
+  EXPECT_FALSE(R.factors[0].pass);
+  EXPECT_TRUE(R.factors[1].converged());
 }
 
 TEST(Converge, LevelNamesAreFolderNamesAndTheBaselineIsRefused) {

@@ -8,7 +8,7 @@
 ///   wheel:  {radius_m, width_m, cleats, cleat_height_m, cleat_thickness_m, segments,
 ///            tie_down_patch, tie_down_span_deg, tie_down_depth_m, stl, stl_scale}
 ///   rig:    {slips: [..], omegas_rad_s: [..], load_N, ramp_time_s, spinup_time_s, drive_time_s,
-///            margin_m, output_interval_s, vertical_damping_Ns_m, steady_fraction, dt_scale,
+///            margin_m, start_x_m, lane_y_m (the wheel's mid-plane across the bed; 0: the middle), output_interval_s, vertical_damping_Ns_m, steady_fraction, dt_scale,
 ///            fz_tolerance, min_independent_samples}   # the last two: what counts as steady
 ///   contact: {wheel_friction, wheel_E_Pa, wheel_poisson, wheel_restitution, wheel_cohesion_Jm3}
 ///   grain_contact: {friction, rolling_friction, rolling_damping, cohesion_Jm3}   # for the run;

@@ -43,11 +43,6 @@ std::string fmt(double v) {
   std::snprintf(b, sizeof b, "%g", v);
   return b;
 }
-const CaseResult* caseAt(const VariantResult& v, double slip) {
-  for (const auto& k : v.cases)
-    if (std::abs(k.slip - slip) < 1e-9) return &k;  // the first omega's row
-  return nullptr;
-}
 }  // namespace
 
 ConvergeFactor convergeFactorFromName(const std::string& name) {

@@ -36,6 +36,12 @@ using yamlcheck::ConfigError;
 using yamlcheck::Reader;
 namespace fs = std::filesystem;
 
+const CaseResult* caseAt(const VariantResult& v, double slip) {
+  for (const auto& k : v.cases)
+    if (k.omega_rad_s == v.cases.front().omega_rad_s && std::abs(k.slip - slip) < 1e-9) return &k;
+  return nullptr;
+}
+
 Misfit misfitOf(const VariantResult& v, const MeasuredData& m, const std::vector<double>& slips) {
   Misfit f;
   double sdp = 0, ssk = 0;

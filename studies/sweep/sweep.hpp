@@ -60,6 +60,9 @@ struct VariantResult {
   bool complete = true;  ///< every case finished
 };
 
+/// The variant's case at this slip for its first omega (the tables' row), or null.
+const CaseResult* caseAt(const VariantResult& v, double slip);
+
 /// Residuals against measured data at the slips both have (first omega).
 struct Misfit {
   struct Point {

@@ -116,15 +116,13 @@ VerdictResult analyseVerdict(const VerdictConfig& c, const std::vector<std::stri
       bool steady = true;
       for (std::size_t v = 0; v < res.size(); ++v) {
         if (variant_column[v] != col.name) continue;
-        for (const auto& k : res[v].cases)
-          if (std::abs(k.slip - slip) < 1e-9) {
-            const auto& S = k.summary;
-            dp.push_back(S.dp_N), dps.push_back(S.dp_se_N), dpd.push_back(S.n_eff_dp - 1);
-            sk.push_back(S.sinkage_m), sks.push_back(S.sinkage_se_m), skd.push_back(S.n_eff_sinkage - 1);
-            tq.push_back(S.torque_Nm), tqs.push_back(S.torque_se_Nm);
-            steady = steady && S.steady;
-            break;  // the first omega
-          }
+        const CaseResult* k = caseAt(res[v], slip);
+        if (!k) continue;
+        const auto& S = k->summary;
+        dp.push_back(S.dp_N), dps.push_back(S.dp_se_N), dpd.push_back(S.n_eff_dp - 1);
+        sk.push_back(S.sinkage_m), sks.push_back(S.sinkage_se_m), skd.push_back(S.n_eff_sinkage - 1);
+        tq.push_back(S.torque_Nm), tqs.push_back(S.torque_se_Nm);
+        steady = steady && S.steady;
       }
       if (dp.empty()) continue;
       ColumnPoint p;

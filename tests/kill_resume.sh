@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: GPL-3.0-or-later
 # ctest label `kill`: runs killed with SIGKILL at chosen points resume with --resume (or, for a
-# sweep, by running it again) and end byte-identical to an uninterrupted run; wall-time and
-# memory fields aside. Kill points:
+# sweep, by running it again) and end byte-identical to an uninterrupted run, the measured-cost
+# fields (wall time, CPU time, peak memory) aside. Kill points:
 #   - injected (bed/bedfile.cpp, INTERLOCK_TEST_KILL_WRITE=NAME#N): in the middle of the N-th
 #     write of a file, after half its bytes reached the temporary file: a bed layer checkpoint,
 #     a wheel checkpoint, series.csv, summary.json, sweep.csv, a sweep's bed state;
@@ -44,16 +44,16 @@ EOF
 CASE=slip_+0.300_w2.00
 
 # Same physics: byte-identical series/contacts/sweep tables, and summary.json and bed.json equal
-# once their wall-time and memory lines are dropped.
-strip() { grep -v -E '"(wall_s|peak_rss_mb)"' "$1"; }
-# A CSV without its wall_s and peak_rss_mb columns (found by name in the header row).
+# once their measured-cost lines (wall time, CPU time, peak memory) are dropped.
+strip() { grep -v -E '"(wall_s|cpu_s|peak_rss_mb)"' "$1"; }
+# A CSV without its wall_s, cpu_s and peak_rss_mb columns (found by name in the header row).
 strip_csv() {
   awk -F, 'BEGIN { OFS = "," } /^#/ { print; next }
-    !h { for (i = 1; i <= NF; i++) drop[i] = ($i == "wall_s" || $i == "peak_rss_mb"); h = 1 }
+    !h { for (i = 1; i <= NF; i++) drop[i] = ($i == "wall_s" || $i == "cpu_s" || $i == "peak_rss_mb"); h = 1 }
     { line = ""; for (i = 1; i <= NF; i++) if (!drop[i]) line = line (line == "" ? "" : ",") $i; print line }' "$1"
 }
 same_table() {  # REF RUN FILE
-  diff -q <(strip_csv "$1/$3") <(strip_csv "$2/$3") > /dev/null || fail "$2/$3 differs from $1 (beyond wall time and memory)"
+  diff -q <(strip_csv "$1/$3") <(strip_csv "$2/$3") > /dev/null || fail "$2/$3 differs from $1 (beyond its measured cost)"
 }
 same_case() {  # REF RUN CASEDIR
   local ok=1
@@ -61,7 +61,7 @@ same_case() {  # REF RUN CASEDIR
     cmp -s "$1/$3/$f" "$2/$3/$f" || { fail "$2/$3/$f differs from $1"; ok=0; }
   done
   [ -f "$2/$3/summary.json" ] && diff -q <(strip "$1/$3/summary.json") <(strip "$2/$3/summary.json") > /dev/null ||
-    { fail "$2/$3/summary.json differs from $1 (beyond wall time and memory)"; ok=0; }
+    { fail "$2/$3/summary.json differs from $1 (beyond its measured cost)"; ok=0; }
   [ ! -e "$2/$3/checkpoint.ilck" ] || { fail "$2/$3/checkpoint.ilck left behind"; ok=0; }
   return $((1 - ok))
 }

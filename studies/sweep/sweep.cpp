@@ -183,6 +183,19 @@ YAML::Node mergeYaml(const YAML::Node& base, const YAML::Node& over) {
   return out;
 }
 
+/// "Now" on the clock that stamps files in `dir` (created if missing): the mtime of a marker
+/// file written there and removed again. Comparable with other files' mtimes in that folder, to
+/// the tick, where the process clock is not (see the bed-state check in runSweep).
+fs::file_time_type filesystemNow(const std::string& dir, const std::string& host) {
+  fs::create_directories(dir);
+  const std::string marker = dir + "/.clock." + host + "." + std::to_string(getpid());
+  std::ofstream(marker) << "\n";
+  std::error_code ec, ignored;
+  const auto t = fs::last_write_time(marker, ec);
+  fs::remove(marker, ignored);
+  return ec ? fs::file_time_type::clock::now() : t;  // a folder we cannot write: the process clock
+}
+
 std::string hex8(std::uint64_t h) {
   char b[20];
   std::snprintf(b, sizeof b, "%08llx", static_cast<unsigned long long>(h & 0xffffffffULL));
@@ -366,8 +379,13 @@ std::vector<VariantResult> runPlan(const SweepPlan& plan, Farm& farm) {
     return true;
   };
   // A state written before this run started is a killed or failed earlier run's: this run's bed
-  // task (taken before any case) rewrites it, so a case waits instead of failing on it.
-  const auto run_start = fs::file_time_type::clock::now();
+  // task (taken before any case) rewrites it, so a case waits instead of failing on it. The start
+  // is read off the filesystem's own clock (a marker file's mtime), not the process clock: file
+  // times come from the kernel's coarse clock (a tick of ~4 ms behind now()), so a state the bed
+  // task wrote in the run's first milliseconds looked older than a now() start, was taken for an
+  // earlier run's, and a dead preparer was never noticed: the case waited forever.
+  const auto run_start =
+      plan.report_only ? fs::file_time_type::clock::now() : filesystemNow(plan.out_dir, host);
   auto waitForBed = [&](const SweepVariant& v, const char* label) {
     if (v.bed_dir.empty()) return;
     bool said = false;

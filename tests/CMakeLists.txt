@@ -138,3 +138,8 @@ set_tests_properties(studies.spread_sensitivity_pvalue_has_its_size PROPERTIES L
 add_test(NAME cli.verdict_converge_realisations_and_bad_configs COMMAND ${CMAKE_COMMAND}
   -DCMD=${CLI} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/verdict_case -DFIX=${FIX} -P ${CMAKE_CURRENT_SOURCE_DIR}/verdict_cli_case.cmake)
 set_tests_properties(cli.verdict_converge_realisations_and_bad_configs PROPERTIES LABELS regression TIMEOUT 900)
+# Every shipped verdict/converge/sweep config reads and builds its variants (--report: nothing runs).
+add_test(NAME cli.shipped_study_configs_read_and_build COMMAND ${CMAKE_COMMAND} -DCMD=${CLI}
+  -DCONFIGS=${PROJECT_SOURCE_DIR}/studies/configs -DWORK=${CMAKE_CURRENT_BINARY_DIR}/study_configs_case
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/study_configs_case.cmake)
+set_tests_properties(cli.shipped_study_configs_read_and_build PROPERTIES LABELS regression TIMEOUT 300)

@@ -98,4 +98,19 @@ Difference differenceOf(const Estimate& a, const Estimate& b, double level) {
   return r;
 }
 
+std::vector<double> holmAdjusted(const std::vector<double>& p) {
+  const std::size_t m = p.size();
+  std::vector<std::size_t> order(m);
+  for (std::size_t k = 0; k < m; ++k) order[k] = k;
+  // Ties keep their input order (stable): the adjusted values do not depend on it.
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p[a] < p[b]; });
+  std::vector<double> adj(m);
+  double run = 0;
+  for (std::size_t k = 0; k < m; ++k) {
+    run = std::max(run, std::min(1.0, static_cast<double>(m - k) * p[order[k]]));
+    adj[order[k]] = run;
+  }
+  return adj;
+}
+
 }  // namespace interlock::studies::stats

@@ -58,4 +58,10 @@ struct Difference {
 };
 Difference differenceOf(const Estimate& a, const Estimate& b, double level = 0.95);
 
+/// Holm's step-down adjustment of a family of m p-values (Holm 1979): sorted ascending, the k-th
+/// (k = 1..m) becomes max over j <= k of min(1, (m - j + 1) p_(j)). Rejecting where the adjusted
+/// p < alpha keeps the chance of any false rejection in the family <= alpha under any dependence
+/// between the tests (the verdict's slips share beds). Returned in the input's order.
+std::vector<double> holmAdjusted(const std::vector<double>& p);
+
 }  // namespace interlock::studies::stats

@@ -146,6 +146,12 @@ VerdictResult analyseVerdict(const VerdictConfig& c, const std::vector<std::stri
         if (pa.slip == pb.slip)
           pr.points.push_back({pa.slip, stats::differenceOf(pa.dp, pb.dp, c.level),
                                stats::differenceOf(pa.sinkage, pb.sinkage, c.level)});
+    std::vector<double> low_p;
+    for (const auto& q : pr.points)
+      if (q.slip <= c.low_slip_max + 1e-12) low_p.push_back(q.dp.p);
+    const std::vector<double> adj = stats::holmAdjusted(low_p);
+    for (std::size_t k = 0, j = 0; k < pr.points.size(); ++k)
+      if (pr.points[k].slip <= c.low_slip_max + 1e-12) pr.points[k].dp_p_holm = adj[j++];
     pr.sentence = verdictSentence(pr, c.low_slip_max, c.level);
     R.pairs.push_back(pr);
   }
@@ -160,12 +166,14 @@ std::string verdictSentence(const PairResult& p, double low_slip_max, double lev
   if (low.empty()) return p.a + " vs " + p.b + ": no slip <= " + num(low_slip_max) + " finished in both.";
   std::vector<std::string> up, down, unresolved;
   std::string detail;
+  const double alpha = 1 - level;
   for (const auto* q : low) {
     const auto& d = q->dp;
     const std::string at = "i = " + num(q->slip, "%g");
-    (d.lo > 0 ? up : d.hi < 0 ? down : unresolved).push_back(at);
+    const bool resolved = q->dp_p_holm >= 0 && q->dp_p_holm < alpha;
+    (resolved && d.d > 0 ? up : resolved && d.d < 0 ? down : unresolved).push_back(at);
     detail += std::string(detail.empty() ? "" : "; ") + at + ": " + signedNum(d.d) + " N [" + signedNum(d.lo) + ", " +
-              signedNum(d.hi) + "]";
+              signedNum(d.hi) + "], Holm p " + num(q->dp_p_holm, "%.3f");
   }
   auto list = [](const std::vector<std::string>& v) {
     std::string s;
@@ -178,7 +186,8 @@ std::string verdictSentence(const PairResult& p, double low_slip_max, double lev
   else if (down.size() == low.size())
     s += p.a + " lowers DP at every one of them";
   else if (up.empty() && down.empty())
-    s += "no difference is resolved at the " + lv + " level";
+    s += std::string("no difference is resolved at the ") + (low.size() > 1 ? "family-wise " : "") +
+         num(100 * alpha, "%g") + " % level";
   else {
     std::vector<std::string> parts;
     if (!up.empty()) parts.push_back("raises DP at " + list(up));
@@ -186,7 +195,10 @@ std::string verdictSentence(const PairResult& p, double low_slip_max, double lev
     if (!unresolved.empty()) parts.push_back("is not resolved at " + list(unresolved));
     s += p.a + " " + list(parts);
   }
-  return s + " (" + lv + " intervals: " + detail + ").";
+  const std::string family =
+      low.size() > 1 ? "Holm-adjusted p over the " + std::to_string(low.size()) + " slips < " + num(alpha, "%g")
+                     : "p < " + num(alpha, "%g");
+  return s + " (resolved: " + family + "; " + lv + " intervals per slip: " + detail + ").";
 }
 
 namespace {
@@ -219,15 +231,18 @@ void writeVerdict(const VerdictConfig& c, const VerdictResult& R, double wall_s,
     }
     J["columns"].push_back(jc);
   }
-  dcsv << "a,b,slip,ddp_N,ddp_se_N,ddp_dof,ddp_lo_N,ddp_hi_N,ddp_p,dsinkage_m,dsinkage_se_m,dsinkage_lo_m,dsinkage_hi_m,"
-          "dsinkage_p\n";
+  dcsv << "a,b,slip,ddp_N,ddp_se_N,ddp_dof,ddp_lo_N,ddp_hi_N,ddp_p,ddp_p_holm,dsinkage_m,dsinkage_se_m,dsinkage_lo_m,"
+          "dsinkage_hi_m,dsinkage_p\n";
   for (const auto& pr : R.pairs) {
     json jp = {{"a", pr.a}, {"b", pr.b}, {"sentence", pr.sentence}};
     for (const auto& q : pr.points) {
       dcsv << pr.a << "," << pr.b << "," << q.slip << "," << q.dp.d << "," << q.dp.se << "," << q.dp.dof << "," << q.dp.lo
-           << "," << q.dp.hi << "," << q.dp.p << "," << q.sinkage.d << "," << q.sinkage.se << "," << q.sinkage.lo << ","
+           << "," << q.dp.hi << "," << q.dp.p << "," << (q.dp_p_holm >= 0 ? num(q.dp_p_holm, "%.6g") : "") << ","
+           << q.sinkage.d << "," << q.sinkage.se << "," << q.sinkage.lo << ","
            << q.sinkage.hi << "," << q.sinkage.p << "\n";
-      jp["points"].push_back({{"slip", q.slip}, {"dp_N", diffJson(q.dp)}, {"sinkage_m", diffJson(q.sinkage)}});
+      json jq = {{"slip", q.slip}, {"dp_N", diffJson(q.dp)}, {"sinkage_m", diffJson(q.sinkage)}};
+      if (q.dp_p_holm >= 0) jq["dp_p_holm"] = q.dp_p_holm;
+      jp["points"].push_back(jq);
     }
     J["pairs"].push_back(jp);
   }
@@ -279,13 +294,15 @@ void writeVerdict(const VerdictConfig& c, const VerdictResult& R, double wall_s,
       md << "| " << col.name << " | " << num(p.slip, "%g") << " | " << num(std::sqrt(p.dp.var_run), "%.2f") << " ("
          << num(p.dp.dof, "%.0f") << ")" << (p.dp.between ? "" : "†") << " | "
          << num(1e3 * std::sqrt(p.sinkage.var_run), "%.2f") << (p.sinkage.between ? "" : "†") << " |\n";
-  md << "\n## Differences\n\n| a − b | slip | dDP [N] | interval | p | "
-        "dsinkage [mm] | interval |\n|---|---|---|---|---|---|---|\n";
+  md << "\n## Differences\n\nEach slip's own interval and p; Holm p: adjusted over the slips <= "
+     << num(c.low_slip_max, "%g") << " (the verdict's family), what the sentence above goes by.\n\n"
+        "| a − b | slip | dDP [N] | interval | p | Holm p | dsinkage [mm] | interval |\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& pr : R.pairs)
     for (const auto& q : pr.points)
       md << "| " << pr.a << " − " << pr.b << " | " << num(q.slip, "%g") << " | " << signedNum(q.dp.d) << " ± "
          << num(q.dp.se, "%.1f") << " | [" << signedNum(q.dp.lo) << ", " << signedNum(q.dp.hi) << "] | "
-         << num(q.dp.p, "%.3f") << " | " << signedNum(1e3 * q.sinkage.d) << " | [" << signedNum(1e3 * q.sinkage.lo)
+         << num(q.dp.p, "%.3f") << " | " << (q.dp_p_holm >= 0 ? num(q.dp_p_holm, "%.3f") : "–") << " | "
+         << signedNum(1e3 * q.sinkage.d) << " | [" << signedNum(1e3 * q.sinkage.lo)
          << ", " << signedNum(1e3 * q.sinkage.hi) << "] |\n";
   std::filesystem::create_directories(c.out_dir);
   util::writeFileAtomic(c.out_dir + "/verdict.csv", csv.str());

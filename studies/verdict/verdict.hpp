@@ -78,6 +78,9 @@ struct ColumnResult {
 struct PairPoint {
   double slip = 0;
   stats::Difference dp, sinkage;
+  /// The DP p-value Holm-adjusted over the pair's slips <= low_slip_max (the family the sentence
+  /// speaks of); -1 above it.
+  double dp_p_holm = -1;
 };
 struct PairResult {
   std::string a, b;
@@ -93,7 +96,10 @@ struct VerdictResult {
 /// column of res[v]. Costs and packings are left for the caller to fill.
 VerdictResult analyseVerdict(const VerdictConfig& c, const std::vector<std::string>& variant_column,
                              const std::vector<VariantResult>& res);
-/// The plain sentence on a pair's differences at slips <= low_slip_max.
+/// The plain sentence on a pair's differences at slips <= low_slip_max: a slip's DP difference
+/// counts as resolved when its Holm-adjusted p (dp_p_holm) is below 1 - level, so that the chance
+/// of the sentence naming any difference where there is none stays <= 1 - level however many
+/// low slips it speaks of; the intervals it quotes are each slip's own.
 std::string verdictSentence(const PairResult& p, double low_slip_max, double level);
 
 int runVerdict(VerdictConfig c, int jobs_override, int threads_override);

@@ -236,3 +236,69 @@ TEST(Verdict, ConfigErrorsNameTheFieldAndTheFix) {
   EXPECT_NE(load("columns: [{name: a, set: {bed: {bed: {seed: 4}}}}, {name: b}]\n").find("seed"), std::string::npos);
   EXPECT_EQ(load("columns: [{name: a}, {name: b, lanes: [0.11, 0.33]}]\n"), "no error");
 }
+
+TEST(Holm, AdjustedPValuesFollowTheStepDownDefinition) {
+  // m = 3, p = (0.01, 0.04, 0.03): sorted 0.01, 0.03, 0.04 take 3 x 0.01 = 0.03, then
+  // max(0.03, 2 x 0.03) = 0.06, then max(0.06, 1 x 0.04) = 0.06; each back in its place.
+  const auto a = stats::holmAdjusted({0.01, 0.04, 0.03});
+  ASSERT_EQ(a.size(), 3u);
+  EXPECT_DOUBLE_EQ(a[0], 0.03);
+  EXPECT_DOUBLE_EQ(a[1], 0.06);
+  EXPECT_DOUBLE_EQ(a[2], 0.06);
+  // Capped at 1; one test is its own family.
+  const auto b = stats::holmAdjusted({0.5, 0.6});
+  EXPECT_DOUBLE_EQ(b[0], 1.0);
+  EXPECT_DOUBLE_EQ(b[1], 1.0);
+  EXPECT_DOUBLE_EQ(stats::holmAdjusted({0.02})[0], 0.02);
+  EXPECT_TRUE(stats::holmAdjusted({}).empty());
+}
+
+TEST(Verdict, WithNoDifferenceTheSentenceNamesOneAtMostAtTheFamilyWiseRate) {
+  // Two columns of the same model, 3 realisations each, a bed offset of sd 3 N drawn anew at each
+  // of the 3 low slips (independent slips: where a per-slip rule errs most often). The sentence
+  // may name a difference (a "raises" or "lowers") in at most 5 % of the trials; each slip's
+  // unadjusted 95 % interval alone would name one in about 1 - 0.95^3 = 14 %.
+  SeededGauss g(20261220);
+  const int trials = 2000;
+  int named = 0, named_raw = 0;
+  VerdictConfig c = twoColumns();
+  const std::vector<std::string> col = {"angular", "angular", "angular", "round", "round", "round"};
+  for (int t = 0; t < trials; ++t) {
+    std::vector<VariantResult> res;
+    for (int k = 0; k < 6; ++k) {
+      std::vector<std::pair<double, double>> pts;
+      for (double s : c.slips) pts.push_back({s, 20 * s + 3 * g()});
+      res.push_back(variant(col[k] + "-s" + std::to_string(k % 3 + 1), pts, 0.005));
+    }
+    const auto R = analyseVerdict(c, col, res);
+    const auto& P = R.pairs[0];
+    named += P.sentence.find("raises") != std::string::npos || P.sentence.find("lowers") != std::string::npos;
+    bool any = false;
+    for (const auto& q : P.points) any = any || (q.slip <= c.low_slip_max + 1e-12 && (q.dp.lo > 0 || q.dp.hi < 0));
+    named_raw += any;
+  }
+  const double rate = static_cast<double>(named) / trials, raw = static_cast<double>(named_raw) / trials;
+  const double mc = std::sqrt(0.05 * 0.95 / trials);  // Monte Carlo SE of a 5 % rate
+  EXPECT_LE(rate, 0.05 + 3 * mc) << "family-wise false naming rate " << rate;
+  EXPECT_GT(raw, 0.05 + 3 * mc) << "the unadjusted rule should overshoot (else this test could not fail): " << raw;
+  std::printf("no difference: sentence names one in %.3f of %d trials (unadjusted per-slip rule: %.3f)\n", rate, trials, raw);
+}
+
+TEST(Verdict, APlantedGainAtOneLowSlipIsStillNamedAfterTheAdjustment) {
+  // 12 N more at i = 0.1 only, bed offsets of ~1 N: Holm keeps the power for a clear effect.
+  auto res = column("angular", 0, {-1.0, 0.2, 0.9});
+  for (auto& v : res)
+    for (auto& k : v.cases)
+      if (k.slip == 0.1) k.summary.dp_N += 12;
+  for (auto& v : column("round", 0, {0.7, -0.8, 0.1})) res.push_back(v);
+  const std::vector<std::string> col = {"angular", "angular", "angular", "round", "round", "round"};
+  const auto R = analyseVerdict(twoColumns(), col, res);
+  const auto& P = R.pairs[0];
+  EXPECT_NE(P.sentence.find("raises DP at i = 0.1"), std::string::npos) << P.sentence;
+  EXPECT_NE(P.sentence.find("is not resolved at i = 0 and i = 0.3"), std::string::npos) << P.sentence;
+  EXPECT_NE(P.sentence.find("Holm-adjusted p over the 3 slips < 0.05"), std::string::npos) << P.sentence;
+  for (const auto& q : P.points) {
+    if (q.slip > 0.3) EXPECT_EQ(q.dp_p_holm, -1) << "above low_slip_max, outside the family";
+    if (q.slip <= 0.3) EXPECT_GE(q.dp_p_holm, q.dp.p);
+  }
+}

@@ -146,6 +146,7 @@ void TriaxialSpec::validate(const std::string& where) const {
   need(max_strain > 0 && max_strain <= 0.5, "max_strain must be in (0, 0.5]");
   need(output_strain > 0 && output_strain <= max_strain / 5, "output_strain must be in (0, max_strain / 5]");
   need(iso_tolerance > 0 && iso_tolerance < 0.2, "iso_tolerance must be in (0, 0.2)");
+  need(sigma3_tolerance > 0 && sigma3_tolerance <= 1, "sigma3_tolerance must be in (0, 1]");
   need(max_iso_time_s > 0 && max_settle_time_s > 0, "max_iso_time_s and max_settle_time_s must be > 0");
   need(servo.alpha > 0 && servo.alpha < 1, "servo alpha must be in (0, 1)");
   need(servo.integral_steps >= 0, "servo integral_steps must be >= 0");
@@ -304,6 +305,11 @@ TriaxialResult runTriaxial(const TriaxialSpec& spec, const Progress& prog) {
     // for the servo to correct without letting it run away.
     lat_servo.max_speed_m_s = 2 * rate * side;
   }
+  // Whatever cap the spec gives, a lateral wall must be able to follow the sample's dilation: at a
+  // dilatancy rate D = -dev/de1 each moves out at (1 + D) / 2 x rate x L / 2. The spec's default
+  // cap (0.05 m/s) was below that for large samples: 2,000 tri-spheres in a 77 mm cell at
+  // 1.44 /s (D 0.77) needed 0.049 m/s, the walls lagged, and sigma3 rose to 131 kPa of 10.
+  lat_servo.max_speed_m_s = std::max(lat_servo.max_speed_m_s, 2 * rate * side);
 
   // (b) Isotropic compression: all six walls servo-driven to sigma3 until every principal stress,
   // averaged over a check interval, is within the tolerance for three intervals in a row.
@@ -404,6 +410,14 @@ TriaxialResult runTriaxial(const TriaxialSpec& spec, const Progress& prog) {
   }
   for (int wl = 0; wl < 6; ++wl) cell.setInwardSpeed(wl, 0);
   R.shear_wall_s = t_shear.seconds();
+  R.sigma3_held = R.sigma3_max_deviation <= spec.sigma3_tolerance;
+  if (!R.sigma3_held) {
+    std::ostringstream os;
+    os << "  shear " << grainKindName(spec.grain.kind) << ": sigma3 NOT HELD: it strayed "
+       << 100 * R.sigma3_max_deviation << " % from " << p3 / 1e3 << " kPa (tolerance " << 100 * spec.sigma3_tolerance
+       << " %): the lateral walls did not follow the sample; lower the strain rate (inertial_number) or check the servo";
+    say(os.str());
+  }
   R.steps = steps;
   R.simulated_s = steps * dt;
   R.wall_s = t_start.seconds();

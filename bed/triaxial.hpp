@@ -99,6 +99,9 @@ struct TriaxialSpec {
   double max_strain = 0.2;         ///< axial strain at which shearing stops
   double output_strain = 0.002;    ///< axial strain between curve samples (stresses averaged over it)
   double iso_tolerance = 0.01;     ///< isotropic stage: each principal stress within this of sigma3
+  /// Shearing: the test is valid only while every curve sample's sigma3 (the lateral walls'
+  /// interval mean) stays within this of the target; beyond it the result says NOT held.
+  double sigma3_tolerance = 0.2;
   double max_iso_time_s = 0.5;     ///< per isotropic phase (simulated)
   ServoSettings servo;             ///< max_speed_m_s <= 0: chosen from the strain rate (see .cpp)
   double dt_safety = 0.2;          ///< dt = safety x smallest Rayleigh time
@@ -144,6 +147,7 @@ struct TriaxialResult {
   // shearing
   std::vector<TriaxialSample> curve;
   double sigma3_max_deviation = 0;    ///< max |sigma3(sample) - target| / target over the curve
+  bool sigma3_held = false;           ///< sigma3_max_deviation <= spec.sigma3_tolerance: a valid test
   double peak_phi_deg = 0, peak_stress_ratio = 0, peak_strain = 0;  ///< of the smoothed curve
   double residual_phi_deg = 0, residual_stress_ratio = 0;           ///< mean over the last 20 % of strain
   /// Largest dilatancy rate D = -d ev / d e1 (slope over a 2 %-strain window) and the dilatancy

@@ -46,7 +46,7 @@ INTERLOCK_JSON_FIELDS(BedReport, layers, packing, surface_mean_m, surface_std_m,
                       wall_s, cpu_s, simulated_s, steps, peak_rss_mb, reached)
 INTERLOCK_JSON_FIELDS(TriaxialResult, shape, grains, d_m, dt_s, strain_rate_per_s, inertial_number, confining_Pa,
                       friction, prep_friction, settled_packing, initial_packing, iso_reached, iso_stress_error,
-                      initial_coordination, sigma3_max_deviation, peak_phi_deg, peak_stress_ratio, peak_strain,
+                      initial_coordination, sigma3_max_deviation, sigma3_held, peak_phi_deg, peak_stress_ratio, peak_strain,
                       residual_phi_deg, residual_stress_ratio, max_dilatancy_rate, max_dilatancy_deg,
                       strain_at_max_dilatancy, steps, simulated_s, prep_wall_s, iso_wall_s, shear_wall_s, wall_s)
 }  // namespace

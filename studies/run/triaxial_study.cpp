@@ -87,7 +87,7 @@ int runTriaxialStudy(const bed::TriaxialSpec& base, const std::vector<bed::Grain
       std::cerr << "[" << util::timeText(el) << "] " << line << std::endl;
     };
     const bed::TriaxialResult r = bed::runTriaxial(s, prog);
-    all_reached = all_reached && r.iso_reached;
+    all_reached = all_reached && r.iso_reached && r.sigma3_held;
     for (const auto& c : r.curve)
       csv << r.shape << "," << c.axial_strain << "," << c.volumetric_strain << "," << c.sigma1_Pa << "," << c.sigma3_Pa
           << "," << c.sigma_x_Pa << "," << c.sigma_y_Pa << "," << c.stress_ratio << "," << c.phi_deg << ","
@@ -109,7 +109,8 @@ int runTriaxialStudy(const bed::TriaxialSpec& base, const std::vector<bed::Grain
           << fmt("%.2f", r.residual_stress_ratio) << " | " << fmt("%.1f", r.max_dilatancy_deg) << " | "
           << fmt("%.2f", r.max_dilatancy_rate) << " | " << fmt("%.1e", r.inertial_number) << " | "
           << fmt("%.1f", 100 * r.sigma3_max_deviation) << " | " << fmt("%.0f", r.wall_s)
-          << (r.iso_reached ? "" : " (isotropic stage NOT converged)") << " |\n";
+          << (r.iso_reached ? "" : " (isotropic stage NOT converged)")
+          << (r.sigma3_held ? "" : " (sigma3 NOT held: not a valid test)") << " |\n";
   md << "# Triaxial compression per grain shape\n\n"
      << "Cf. Johnson et al. (2015) Fig. 7 (stress ratio versus axial strain, DEM soil versus lab). Cuboid sample "
         "between six frictionless walls, gravity off; deposited under gravity at friction "

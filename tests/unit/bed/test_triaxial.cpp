@@ -101,6 +101,32 @@ TEST(Triaxial, LateralServoHoldsSigma3WhileShearing) {
   EXPECT_LT(r.inertial_number, 6e-3);
 }
 
+TEST(Triaxial, LateralWallsFollowTheDilationWhateverTheSpecsSpeedCap) {
+  // A lateral wall must move out at (1 + D) / 2 x rate x L / 2 for a dilatancy rate D: here
+  // (rate 2.3 /s, L 20 mm) ~0.015 m/s at D = 0.3. A wall-speed cap of 0.005 m/s in the spec
+  // (the isotropic stage's) would leave the walls behind the dilating sample, and sigma3 climbed
+  // to 6x its target before the shear-stage cap followed the rate and the cell (it did the same,
+  // to 13x, for 2,000 tri-spheres in a 77 mm cell under the default 0.05 m/s).
+  TriaxialSpec s = smallSpec(0.5, 1);
+  s.servo.max_speed_m_s = 0.005;
+  const TriaxialResult r = runTriaxial(s);
+  ASSERT_TRUE(r.iso_reached);
+  EXPECT_GT(r.max_dilatancy_rate, 0.1) << "the sample must dilate for the test to mean anything";
+  EXPECT_LT(r.sigma3_max_deviation, 0.08);
+  EXPECT_TRUE(r.sigma3_held);
+}
+
+TEST(Triaxial, ASigma3ThatStraysBeyondItsToleranceMarksTheTestInvalid) {
+  // The same quick-rate run judged against a tolerance tighter than its measured deviation.
+  TriaxialSpec s = smallSpec(0.5, 1);
+  const TriaxialResult& ok = run(0.5);
+  ASSERT_TRUE(ok.sigma3_held);
+  s.sigma3_tolerance = 0.5 * ok.sigma3_max_deviation;
+  const TriaxialResult r = runTriaxial(s);
+  EXPECT_DOUBLE_EQ(r.sigma3_max_deviation, ok.sigma3_max_deviation);  // the same run, judged again
+  EXPECT_FALSE(r.sigma3_held);
+}
+
 TEST(Triaxial, FrictionlessGrainsMobiliseLessFrictionThanFrictionalOnes) {
   const auto& a = run(0.0);
   const auto& b = run(0.5);

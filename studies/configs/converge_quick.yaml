@@ -7,14 +7,14 @@ realisations: 2          # bed seeds per variant; 1 misses the bed-to-bed scatte
 factors:
   # bed_length: [1.5]    # x 0.46 m; the wheel starts where it did, the far end moves
   bed_width: [1.5]       # x 0.22 m (the wheel is 0.16 m wide: 30 mm to each wall)
-  # bed_depth: [1.5]     # x 0.06 m, the same 2 layers each 1.5x thicker
-  # grain_size: [0.67]   # x 14.9 mm volume-equivalent diameter (10 mm: 2 cleat heights; 3.4x the grains)
+  bed_depth: [1.5]       # x 0.06 m, the same 2 layers each 1.5x thicker
+  grain_size: [0.67]     # x 14.9 mm volume-equivalent diameter (10 mm: 2 cleat heights; 3.3x the grains)
   time_step: [0.5]       # x the wheel run's step
   drive_time: [2]        # x 0.45 s; the bed lengthened by the fastest case's extra travel
   # start_x: [0.05]      # + 50 mm from the back wall; the bed lengthened as much
-  # (grain_size, bed_length, bed_depth and start_x were not run on the 2 cores of the 2026-12-20
-  # session, for want of time: docs/shape_question.md. Uncomment to run them; finished cases are
-  # kept. A grain_size bed of 7,236 grains takes ~20 min at 1 thread.)
+  # (bed_length and start_x were not run on the 2 cores of the 2026-12-20 sessions, for want of
+  # time: docs/shape_question.md. Uncomment to run them; finished cases are kept. The grain_size
+  # beds of 7,236 grains took 19 min each at 1 thread, its cases ~14 min, two at a time.)
 tolerance: {relative: 0.05, se: 2}
 output: {dir: ../../out/converge-quick}
 jobs: 2                  # two cases at a time, one thread each

@@ -298,7 +298,10 @@ TEST(Verdict, APlantedGainAtOneLowSlipIsStillNamedAfterTheAdjustment) {
   EXPECT_NE(P.sentence.find("is not resolved at i = 0 and i = 0.3"), std::string::npos) << P.sentence;
   EXPECT_NE(P.sentence.find("Holm-adjusted p over the 3 slips < 0.05"), std::string::npos) << P.sentence;
   for (const auto& q : P.points) {
-    if (q.slip > 0.3) EXPECT_EQ(q.dp_p_holm, -1) << "above low_slip_max, outside the family";
-    if (q.slip <= 0.3) EXPECT_GE(q.dp_p_holm, q.dp.p);
+    if (q.slip > 0.3) {
+      EXPECT_EQ(q.dp_p_holm, -1) << "above low_slip_max, outside the family";
+    } else {
+      EXPECT_GE(q.dp_p_holm, q.dp.p);
+    }
   }
 }

@@ -66,6 +66,8 @@ void to_json(json& j, const TriaxialResult& r) {
 }
 void from_json(const json& j, TriaxialResult& r) {
   fieldsFromJson(j, r);
+  // Files from before sigma3_held was recorded: judged by the default tolerance.
+  if (!j.contains("sigma3_held")) r.sigma3_held = r.sigma3_max_deviation <= TriaxialSpec{}.sigma3_tolerance;
   if (j.contains("initial_size_m"))
     for (int k = 0; k < 3; ++k) r.initial_size_m[k] = j.at("initial_size_m").at(k).get<double>();
 }

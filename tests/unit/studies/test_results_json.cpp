@@ -104,6 +104,13 @@ TEST(ResultsJson, ATriaxialResultReadsBackWithoutItsCurve) {
   EXPECT_EQ(json(b).dump(), j.dump());
   EXPECT_EQ(b.initial_size_m, r.initial_size_m);
   EXPECT_TRUE(b.curve.empty());
+  // A file from before sigma3_held was written: judged by the default tolerance (20 %).
+  json old = j;
+  old.erase("sigma3_held");
+  old["sigma3_max_deviation"] = 0.07;
+  EXPECT_TRUE(old.get<bed::TriaxialResult>().sigma3_held);
+  old["sigma3_max_deviation"] = 12.1;  // the 2,000-tri-sphere run before the servo fix
+  EXPECT_FALSE(old.get<bed::TriaxialResult>().sigma3_held);
 }
 
 TEST(ResultsJson, TheSettleBenchmarkLineReadsBack) {

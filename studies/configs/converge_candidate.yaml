@@ -1,6 +1,6 @@
 # interlock converge studies/configs/converge_candidate.yaml — is the candidate study scale
 # (wheel_candidate.yaml) converged? One factor at a time beyond it, 4 realisations per level (the
-# quick run's 2 left allowances of 12-18 N on DP), tri-spheres, the three mobility regimes. A
+# quick run's 2 left allowances of 12-16 N on DP), tri-spheres, the three mobility regimes. A
 # change passes when it moves DP and sinkage by less than max(5 %, 2 SE); a `study` preset is
 # the candidate once every factor passes. Projected: ~17 min of a core per baseline case, so the
 # baseline's 12 cases ~3.4 core-h and the 7 factor levels ~60 core-h more (grain_size alone ~30).

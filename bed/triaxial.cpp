@@ -299,16 +299,13 @@ TriaxialResult runTriaxial(const TriaxialSpec& spec, const Progress& prog) {
   // still, I ~ 1e-2), enough to close the gaps of the settled deposit in a few percent strain.
   const double rate = R.strain_rate_per_s;
   ServoSettings iso_servo = spec.servo, lat_servo = spec.servo;
-  if (!(spec.servo.max_speed_m_s > 0)) {
-    iso_servo.max_speed_m_s = 5 * rate * side;
-    // Shearing: a lateral wall needs at most ~rate x L / 2 (dilatancy rate 1); 4x that is room
-    // for the servo to correct without letting it run away.
-    lat_servo.max_speed_m_s = 2 * rate * side;
-  }
-  // Whatever cap the spec gives, a lateral wall must be able to follow the sample's dilation: at a
-  // dilatancy rate D = -dev/de1 each moves out at (1 + D) / 2 x rate x L / 2. The spec's default
-  // cap (0.05 m/s) was below that for large samples: 2,000 tri-spheres in a 77 mm cell at
-  // 1.44 /s (D 0.77) needed 0.049 m/s, the walls lagged, and sigma3 rose to 131 kPa of 10.
+  if (!(spec.servo.max_speed_m_s > 0)) iso_servo.max_speed_m_s = 5 * rate * side;
+  // Shearing, whatever cap the spec gives: a lateral wall must be able to follow the sample's
+  // dilation. At a dilatancy rate D = -dev/de1 each moves out at (1 + D) / 2 x rate x L / 2
+  // (rate x L / 2 at D = 1); the cap is at least 4x that, room for the servo to correct without
+  // letting it run away. The spec's default cap (0.05 m/s) alone was below it for large samples:
+  // 2,000 tri-spheres in a 77 mm cell at 1.44 /s (D 0.77) needed 0.049 m/s, the walls lagged,
+  // and sigma3 rose to 131 kPa of 10.
   lat_servo.max_speed_m_s = std::max(lat_servo.max_speed_m_s, 2 * rate * side);
 
   // (b) Isotropic compression: all six walls servo-driven to sigma3 until every principal stress,

@@ -31,6 +31,8 @@ std::string num(double v, const char* f = "%.2f") {
   return b;
 }
 std::string signedNum(double v) { return num(v, "%+.1f"); }
+/// In the verdict's low-slip family (slip <= low_slip_max, to rounding of the configured slips).
+bool lowSlip(double slip, double low_slip_max) { return slip <= low_slip_max + 1e-12; }
 }  // namespace
 
 VerdictConfig loadVerdictConfig(const std::string& path) {
@@ -146,12 +148,12 @@ VerdictResult analyseVerdict(const VerdictConfig& c, const std::vector<std::stri
         if (pa.slip == pb.slip)
           pr.points.push_back({pa.slip, stats::differenceOf(pa.dp, pb.dp, c.level),
                                stats::differenceOf(pa.sinkage, pb.sinkage, c.level)});
+    std::vector<PairPoint*> low;
     std::vector<double> low_p;
-    for (const auto& q : pr.points)
-      if (q.slip <= c.low_slip_max + 1e-12) low_p.push_back(q.dp.p);
+    for (auto& q : pr.points)
+      if (lowSlip(q.slip, c.low_slip_max)) low.push_back(&q), low_p.push_back(q.dp.p);
     const std::vector<double> adj = stats::holmAdjusted(low_p);
-    for (std::size_t k = 0, j = 0; k < pr.points.size(); ++k)
-      if (pr.points[k].slip <= c.low_slip_max + 1e-12) pr.points[k].dp_p_holm = adj[j++];
+    for (std::size_t j = 0; j < low.size(); ++j) low[j]->dp_p_holm = adj[j];
     pr.sentence = verdictSentence(pr, c.low_slip_max, c.level);
     R.pairs.push_back(pr);
   }
@@ -161,7 +163,7 @@ VerdictResult analyseVerdict(const VerdictConfig& c, const std::vector<std::stri
 std::string verdictSentence(const PairResult& p, double low_slip_max, double level) {
   std::vector<const PairPoint*> low;
   for (const auto& q : p.points)
-    if (q.slip <= low_slip_max + 1e-12) low.push_back(&q);
+    if (lowSlip(q.slip, low_slip_max)) low.push_back(&q);
   const std::string lv = num(100 * level, "%.0f") + " %";
   if (low.empty()) return p.a + " vs " + p.b + ": no slip <= " + num(low_slip_max) + " finished in both.";
   std::vector<std::string> up, down, unresolved;

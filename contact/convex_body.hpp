@@ -51,8 +51,10 @@ Status satConvex(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& hit
 /// (sat_pruned.cpp): the same answer as satConvex at a fraction of the cost. Separated: hit is
 /// false and *sep_W (if given) a separating axis, world, A -> B. guess_W (optional, e.g. last
 /// step's normal) only orders the search: the answer does not depend on it beyond rounding ties.
+/// coherent: first try the facet guess_W points at, accepted only when certified minimal (the
+/// same answer, counted as sat_coherent); otherwise, and when false, the full search.
 Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& hit, Vec3* sep_W,
-                    const Vec3* guess_W = nullptr);
+                    const Vec3* guess_W = nullptr, bool coherent = false);
 
 /// Contact point of two overlapping polytopes (polyhedra/triangles) given the A->B normal.
 Vec3 polytopeContactPoint(const ConvexBody& A, const ConvexBody& B, const Vec3& n, double depth);

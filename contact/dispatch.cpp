@@ -129,7 +129,7 @@ Status polyPoly(const ShapeRef& a, const Pose& Xa, const ShapeRef& b, const Pose
   Contact c;
   bool hit = false;
   Vec3 sep;
-  const Status s = detail::satPolyhedra(A, B, c, hit, &sep, opt.warm_dir);
+  const Status s = detail::satPolyhedra(A, B, c, hit, &sep, opt.warm_dir, opt.sat_coherent);
   if (s != Status::Ok) return s;
   if (hit) {
     c.sub_a = c.sub_b = c.feature_b = 0;

@@ -101,6 +101,9 @@ struct NarrowphaseOptions {
   /// return it holds the new normal, or a separating direction when one is cheaply found.
   Vec3* warm_dir = nullptr;
   double rel_tol = 1e-10;      ///< backend tolerance in units of A's bounding radius
+  /// Polyhedron pairs: try the facet warm_dir points at before searching, kept only when
+  /// certified minimal (contact/sat_pruned.cpp). Off: every query searches (the same answers).
+  bool sat_coherent = true;
 };
 
 /// Outcome of one query. Anything but Ok is a backend failure; callers count and report it.
@@ -116,6 +119,7 @@ struct NarrowphaseCounters {
                                ///< involved (answered by MPR)
   long sat_queries = 0;        ///< polyhedron pairs answered by the pruned SAT (sat_pruned.cpp)
   long sat_fallbacks = 0;      ///< ... of which had no overlap certificate: the unpruned SAT decided
+  long sat_coherent = 0;       ///< ... of which last step's facet was certified minimal (no search)
 };
 NarrowphaseCounters& narrowphaseCounters();
 

@@ -46,20 +46,24 @@ Vec3 polytopeContactPointOf(const std::vector<Vec3>& VA, const std::vector<Vec3>
   const Vec3 e1 = (std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(n).normalized();
   const Vec3 e2 = n.cross(e1);
   // Feature of each body inside the overlap slab hB <= n.x <= hA, projected on the plane.
-  thread_local std::vector<Vec2> qbuf;
-  auto feature = [&](const std::vector<Vec3>& V, bool isA) {
+  // Per-thread buffers: this runs for every contact in the pair loop, where allocations cost
+  // more than the geometry.
+  thread_local std::vector<Vec2> qbuf, FA, FB, clipped, clip_scratch;
+  thread_local std::vector<int> hull_idx, hull_scratch;
+  auto feature = [&](const std::vector<Vec3>& V, bool isA, std::vector<Vec2>& hull) {
     std::vector<Vec2>& q = qbuf;
     q.clear();
     for (const auto& x : V) {
       const double h = n.dot(x);
       if (isA ? h >= hB - tol : h <= hA + tol) q.emplace_back(e1.dot(x), e2.dot(x));
     }
-    std::vector<Vec2> hull;
-    for (int i : geom2::convexHull(q, 1e-12 * L * L)) hull.push_back(q[i]);
+    hull.clear();
+    geom2::convexHull(q, 1e-12 * L * L, hull_idx, hull_scratch);
+    for (int i : hull_idx) hull.push_back(q[i]);
     if (hull.empty() && !q.empty()) hull.push_back(q[0]);
-    return hull;
   };
-  const std::vector<Vec2> FA = feature(VA, true), FB = feature(VB, false);
+  feature(VA, true, FA);
+  feature(VB, false, FB);
   Vec2 c2;
   if (FA.size() == 1) {
     c2 = FA[0];
@@ -76,11 +80,10 @@ Vec3 polytopeContactPointOf(const std::vector<Vec3>& VA, const std::vector<Vec3>
       c2 = 0.25 * (FA[0] + FA[1] + FB[0] + FB[1]);
     }
   } else {
-    std::vector<Vec2> clipped;
     if (FB.size() >= 3)
-      clipped = geom2::clipConvex(FA, FB);
+      geom2::clipConvex(FA, FB, clipped, clip_scratch);
     else
-      clipped = geom2::clipConvex(FB, FA);
+      geom2::clipConvex(FB, FA, clipped, clip_scratch);
     if (!clipped.empty())
       c2 = geom2::centroid(clipped);
     else

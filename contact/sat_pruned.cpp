@@ -26,6 +26,20 @@
 //    tested, which decides exactly.
 // A separating axis, when found, is a certificate of separation and becomes next step's warm
 // direction.
+//
+// Coherence (Blaze-DEM keeps the face that decided a pair last step; here made exact): a contact
+// held from last step most often keeps its minimum facet, so when the caller passes last step's
+// normal, the facet it points at (a face of A or of B, or one crossing edge pair) is tried first
+// and accepted only with a certificate that it is the minimum: the depth D of the Minkowski
+// difference M = A - B is min over all directions n of h_M(n), so D <= U, the facet's overlap;
+// and D >= U if the ball of radius U about the origin lies in M, which holds when it lies in the
+// pyramid spanned by points of M -- the facet's base polygon (A's face minus B's deepest vertex,
+// and so on) and M's extreme point on the far side. Each lateral plane of that pyramid keeping
+// the origin more than U inside is a few cross products. The certified facet's overlap, normal
+// and contact point are computed by the same expressions as in the full search, so the answer is
+// the full search's to the bit unless another facet ties with it within rounding (the margin
+// below excludes every facet more than ~1e-9 of the grain size away in overlap; a tie closer
+// than that needs two facet normals within ~1e-9 rad). Uncertified: the full search, unchanged.
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -47,6 +61,26 @@ bool insideWithin(const std::vector<Vec3>& fn, const std::vector<double>& fd, co
   return true;
 }
 
+// The ball of radius r about the origin lies inside conv(base, z): base is a convex polygon (in
+// cyclic order) on a plane at distance r from the origin, z is on the origin's side beyond it.
+// Every lateral plane (z and one base edge) must keep the origin more than r + eps inside.
+bool pyramidHoldsBall(const Vec3* base, int k, const Vec3& z, const Vec3& n, double r, double eps) {
+  if (!(n.dot(z) < 0)) return false;  // z beyond the origin, seen from the base (M holds the origin)
+  Vec3 c = Vec3::Zero();
+  for (int i = 0; i < k; ++i) c += base[i];
+  c /= k;
+  const Vec3 cz = c - z;
+  for (int i = 0; i < k; ++i) {
+    Vec3 m = (base[i] - z).cross(base[(i + 1) % k] - z);
+    const double l = m.norm();
+    const double s = m.dot(cz);  // the base's centroid is inside: fixes the outward sense
+    if (!(std::abs(s) > 1e-12 * l * cz.norm())) return false;  // a degenerate side
+    if (s > 0) m = -m;
+    if (!(m.dot(z) > (r + eps) * l)) return false;
+  }
+  return true;
+}
+
 // B's edge on the Gauss map of -B, placed in A's body frame: its face normals reversed.
 struct PlacedEdge {
   Vec3 u, w, arc;
@@ -55,7 +89,8 @@ struct PlacedEdge {
 };
 }  // namespace
 
-Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& hit, Vec3* sep_W, const Vec3* guess_W) {
+Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& hit, Vec3* sep_W, const Vec3* guess_W,
+                    bool coherent) {
   hit = false;
   ++narrowphaseCounters().sat_queries;
   if (A.kind != ShapeKind::Polyhedron || B.kind != ShapeKind::Polyhedron) return Status::Unsupported;
@@ -77,9 +112,8 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
   thread_local std::vector<double> dB;
   vB.resize(SB.vertices().size());
   for (size_t i = 0; i < vB.size(); ++i) vB[i] = R * SB.vertices()[i] + t;
-  nB.resize(SB.faceNormals().size());
-  dB.resize(nB.size());
-  for (size_t f = 0; f < nB.size(); ++f) nB[f] = R * SB.faceNormals()[f], dB[f] = SB.faceOffsets()[f] + nB[f].dot(t);
+  const double LA = SA.boundingRadius();
+  const double tol = 1e-9 * std::max(LA, SB.boundingRadius());
 
   double U = std::numeric_limits<double>::infinity();
   Vec3 best = Vec3::UnitZ();  // in A's frame, A -> B
@@ -87,11 +121,16 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
     if (sep_W) *sep_W = A.R * n_A;
     return Status::Ok;
   };
-  // Face facets. A face can only improve on U if its lower bound d_f - n_f.b (any b in B, here
-  // B's vertex deepest towards A) is below U: most faces face away and cost one dot product.
-  // The faces best aligned with the guess direction go first, so U is small early.
+  auto report = [&](const Vec3& p_A) {
+    hit = true;
+    c.normal = A.R * best;
+    c.depth_m = U;
+    c.point_m = A.p + A.R * p_A;
+    return Status::Ok;
+  };
   Vec3 d0 = t.normalized();  // A -> B: the centre line, or last step's direction when given
-  if (guess_W && guess_W->squaredNorm() > 0) d0 = (RA_T * *guess_W).normalized();
+  const bool guessed = guess_W && guess_W->squaredNorm() > 0;
+  if (guessed) d0 = (RA_T * *guess_W).normalized();
   if (!d0.allFinite()) d0 = Vec3::UnitZ();
   auto argminDot = [](const std::vector<Vec3>& v, const Vec3& n) {
     int k = 0;
@@ -100,6 +139,118 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
       if (const double h = n.dot(v[i]); h < m) m = h, k = i;
     return k;
   };
+  // The facets' overlaps, one expression each for the full search and the coherent path (the
+  // same bits either way).
+  auto placeFaceB = [&](int f, Vec3& n, double& d) {
+    n = R * SB.faceNormals()[f];
+    d = SB.faceOffsets()[f] + n.dot(t);
+  };
+  auto placeEdgeB = [&](int e) {
+    const auto& g = eB[e];
+    return PlacedEdge{-(R * g.u), -(R * g.w), R * g.arc, g.half, e};
+  };
+  // Gauss-map arcs (u_a, w_a) and (u_b, w_b) (B's reversed) cross: a facet of A - B.
+  auto arcsCross = [](const ConvexPolyhedron::EdgeGeom& ga, const PlacedEdge& gb) {
+    const double cba = gb.u.dot(ga.arc), dba = gb.w.dot(ga.arc);
+    if (cba * dba >= 0) return false;
+    const double adc = ga.u.dot(gb.arc), bdc = ga.w.dot(gb.arc);
+    return !(adc * bdc >= 0 || cba * bdc <= 0);
+  };
+  // The edge pair's axis (outward from A) and overlap; false for parallel edges (no new facet).
+  auto edgeFacet = [&](const ConvexPolyhedron::EdgeGeom& ga, const PlacedEdge& gb, Vec3& n, double& ov) {
+    const auto& gB = eB[gb.edge];
+    const Vec3 vec_b = R * gB.vec;
+    n = ga.vec.cross(vec_b);
+    const double l = n.norm();
+    if (l <= 1e-12 * (2 * ga.half) * (2 * gb.half)) return false;
+    n /= l;
+    const Vec3& xa = vA[ga.v0];
+    if (n.dot(xa) < 0) n = -n;  // outward from A (its origin, the centroid, is inside)
+    ov = n.dot(xa - vB[gB.v0]);
+    return true;
+  };
+
+  // Coherent path (see the top of the file): last step's facet, certified minimal, or nothing.
+  auto coherentFacet = [&]() -> bool {
+    thread_local std::vector<Vec3> base;
+    base.clear();
+    int fa = 0, fb = 0;
+    double align_a = nA[0].dot(d0);
+    for (int f = 1; f < static_cast<int>(nA.size()); ++f)
+      if (const double x = nA[f].dot(d0); x > align_a) align_a = x, fa = f;
+    const Vec3 d0_B = R.transpose() * d0;  // B's faces are compared in B's own frame
+    const auto& nB0 = SB.faceNormals();
+    double align_b = -nB0[0].dot(d0_B);
+    for (int f = 1; f < static_cast<int>(nB0.size()); ++f)
+      if (const double x = -nB0[f].dot(d0_B); x > align_b) align_b = x, fb = f;
+    // Last step's normal is a face normal rotated by one step's relative rotation (~1e-4 rad in
+    // the wheel bed); the faces of a grain are tenths of a radian apart.
+    constexpr double kAligned = 1 - 1e-4;  // cos of 0.014 rad
+    auto certify = [&](const Vec3& n, double ov) {
+      if (!(ov > tol)) return false;  // touching or separated: the full search decides
+      const Vec3 z = vA[argminDot(vA, n)] - vB[argminDot(vB, -n)];  // M's extreme along -n
+      if (!pyramidHoldsBall(base.data(), static_cast<int>(base.size()), z, n, ov, tol)) return false;
+      U = ov, best = n;
+      return true;
+    };
+    if (align_a >= align_b && align_a > kAligned) {  // A's face: base = that face - B's deepest vertex
+      const Vec3& n = nA[fa];
+      const int kb = argminDot(vB, n);  // the minimum is minDot's to the bit: the same dots
+      const double ov = dA[fa] - n.dot(vB[kb]);
+      const Vec3 b = vB[kb];
+      for (int k = SA.faceStart()[fa]; k < SA.faceStart()[fa + 1]; ++k) base.push_back(vA[SA.faceIndex()[k]] - b);
+      if (certify(n, ov)) return true;
+    } else if (align_b > kAligned) {  // B's face: base = A's deepest vertex - that face
+      Vec3 nb;
+      double db;
+      placeFaceB(fb, nb, db);
+      const int ka = argminDot(vA, nb);
+      const double ov = db - nb.dot(vA[ka]);
+      const Vec3 a = vA[ka];
+      for (int k = SB.faceStart()[fb]; k < SB.faceStart()[fb + 1]; ++k) base.push_back(a - vB[SB.faceIndex()[k]]);
+      if (certify(-nb, ov)) return true;
+    }
+    // An edge pair at A's support vertex along d0 and B's along -d0: last step's, or (after a
+    // face failed) the edge pair whose axis lies near that face's normal, as when an edge rests
+    // on a face.
+    const int ia = argminDot(vA, -d0), ib = argminDot(vB, d0);
+    const auto& EA = SA.edges();
+    const auto& EB = SB.edges();
+    thread_local std::vector<PlacedEdge> inc;
+    inc.clear();
+    for (int g = 0; g < static_cast<int>(EB.size()); ++g)
+      if (EB[g][0] == ib || EB[g][1] == ib) inc.push_back(placeEdgeB(g));
+    double al = -2, ov = 0;
+    Vec3 n;
+    int ba = -1, bb = -1;
+    for (int e = 0; e < static_cast<int>(EA.size()); ++e) {
+      if (EA[e][0] != ia && EA[e][1] != ia) continue;
+      for (const auto& gb : inc) {
+        Vec3 ne;
+        double oe;
+        if (!arcsCross(eA[e], gb) || !edgeFacet(eA[e], gb, ne, oe)) continue;
+        if (ne.dot(d0) > al) al = ne.dot(d0), ba = e, bb = gb.edge, n = ne, ov = oe;
+      }
+    }
+    if (ba < 0) return false;
+    const Vec3 &a0 = vA[EA[ba][0]], &a1 = vA[EA[ba][1]], &b0 = vB[EB[bb][0]], &b1 = vB[EB[bb][1]];
+    base = {a0 - b0, a1 - b0, a1 - b1, a0 - b1};  // the parallelogram, in cyclic order
+    return certify(n, ov);
+  };
+  if (coherent && guessed && coherentFacet()) {
+    // Overlap is certified (the ball of radius U > tol about the origin lies in A - B), so the
+    // full search's point-in-both certificate would hold or its every-edge-pair fallback would
+    // return this same facet: either way this point.
+    ++narrowphaseCounters().sat_coherent;
+    return report(polytopeContactPointOf(vA, vB, best, U, LA, Vec3::Zero()));
+  }
+
+  nB.resize(SB.faceNormals().size());
+  dB.resize(nB.size());
+  for (size_t f = 0; f < nB.size(); ++f) placeFaceB(static_cast<int>(f), nB[f], dB[f]);
+  // Face facets. A face can only improve on U if its lower bound d_f - n_f.b (any b in B, here
+  // B's vertex deepest towards A) is below U: most faces face away and cost one dot product.
+  // The faces best aligned with the guess direction go first, so U is small early.
   const Vec3 bs = vB[argminDot(vB, d0)];   // B's vertex deepest towards A
   const Vec3 as = vA[argminDot(vA, -d0)];  // A's vertex deepest towards B
   int fa0 = 0, fb0 = 0;
@@ -153,30 +304,20 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
     for (int e = 0; e < static_cast<int>(eB.size()); ++e) {
       const auto& g = eB[e];
       if (!prune || ns_B.dot(g.mid) + ns_t - 0.5 * std::abs(ns_B.dot(g.vec)) <= bmin + 2 * U0)
-        pb.push_back({-(R * g.u), -(R * g.w), R * g.arc, g.half, e});
+        pb.push_back(placeEdgeB(e));
     }
     for (int a : ca) {
       const auto& ga = eA[a];
       for (const auto& gb : pb) {
-        // Gauss-map arcs (u_a, w_a) and (u_b, w_b) (B's reversed) cross: a facet of A - B.
-        const double cba = gb.u.dot(ga.arc), dba = gb.w.dot(ga.arc);
-        if (cba * dba >= 0) continue;
-        const double adc = ga.u.dot(gb.arc), bdc = ga.w.dot(gb.arc);
-        if (adc * bdc >= 0 || cba * bdc <= 0) continue;
-        const auto& gB = eB[gb.edge];
-        const Vec3 mid_b = R * gB.mid + t;
+        if (!arcsCross(ga, gb)) continue;
         if (prune) {
+          const Vec3 mid_b = R * eB[gb.edge].mid + t;
           const double lim = ga.half + gb.half + U;
           if ((ga.mid - mid_b).squaredNorm() > lim * lim) continue;
         }
-        const Vec3 vec_b = R * gB.vec;
-        Vec3 n = ga.vec.cross(vec_b);
-        const double l = n.norm();
-        if (l <= 1e-12 * (2 * ga.half) * (2 * gb.half)) continue;  // parallel edges: no new facet
-        n /= l;
-        const Vec3& xa = vA[ga.v0];
-        if (n.dot(xa) < 0) n = -n;  // outward from A (its origin, the centroid, is inside)
-        const double ov = n.dot(xa - vB[gB.v0]);
+        Vec3 n;
+        double ov;
+        if (!edgeFacet(ga, gb, n, ov)) continue;
         offer(ov, nfa + nfb + static_cast<long>(a) * static_cast<long>(eB.size()) + gb.edge, n);
         if (U < 0) return true;
       }
@@ -186,9 +327,7 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
   if (edgePairs(true)) return separated(best);
 
   // Certificate of overlap: a point inside both bodies, within the touching band.
-  const double LA = SA.boundingRadius();
   const Vec3 p_A = polytopeContactPointOf(vA, vB, best, U, LA, Vec3::Zero());  // in A's frame
-  const double tol = 1e-9 * std::max(LA, SB.boundingRadius());
   bool certified = insideWithin(nA, dA, p_A, tol) && insideWithin(nB, dB, p_A, tol);
   if (!certified) certified = insideWithin(nA, dA, vB[argminDot(vB, best)], tol);   // B's deepest vertex into A
   if (!certified) certified = insideWithin(nB, dB, vA[argminDot(vA, -best)], tol);  // A's deepest vertex into B
@@ -197,11 +336,7 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
     ++narrowphaseCounters().sat_fallbacks;
     if (edgePairs(false)) return separated(best);
   }
-  hit = true;
-  c.normal = A.R * best;
-  c.depth_m = U;
-  c.point_m = A.p + A.R * (certified ? p_A : polytopeContactPointOf(vA, vB, best, U, LA, Vec3::Zero()));
-  return Status::Ok;
+  return report(certified ? p_A : polytopeContactPointOf(vA, vB, best, U, LA, Vec3::Zero()));
 }
 
 }  // namespace interlock::detail

@@ -12,14 +12,17 @@ double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
 }
 }  // namespace
 
-std::vector<int> convexHull(const std::vector<Vec2>& q, double tol) {
-  std::vector<int> order(q.size());
+void convexHull(const std::vector<Vec2>& q, double tol, std::vector<int>& h, std::vector<int>& order) {
+  order.resize(q.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int a, int b) {
     return q[a].x() < q[b].x() || (q[a].x() == q[b].x() && q[a].y() < q[b].y());
   });
-  if (order.size() < 3) return order;
-  std::vector<int> h(2 * order.size());
+  if (order.size() < 3) {
+    h = order;
+    return;
+  }
+  h.resize(2 * order.size());
   int k = 0;
   for (int i : order) {
     while (k >= 2 && cross(q[h[k - 2]], q[h[k - 1]], q[i]) <= tol) --k;
@@ -31,16 +34,22 @@ std::vector<int> convexHull(const std::vector<Vec2>& q, double tol) {
     h[k++] = i;
   }
   h.resize(std::max(0, k - 1));
+}
+
+std::vector<int> convexHull(const std::vector<Vec2>& q, double tol) {
+  std::vector<int> h, order;
+  convexHull(q, tol, h, order);
   return h;
 }
 
-std::vector<Vec2> clipConvex(const std::vector<Vec2>& subject, const std::vector<Vec2>& clip) {
-  std::vector<Vec2> out = subject;
+void clipConvex(const std::vector<Vec2>& subject, const std::vector<Vec2>& clip, std::vector<Vec2>& out,
+                std::vector<Vec2>& in) {
+  out = subject;
   const size_t m = clip.size();
   for (size_t e = 0; e < m && !out.empty(); ++e) {
     const Vec2 a = clip[e], b = clip[(e + 1) % m];
-    std::vector<Vec2> in;
     in.swap(out);
+    out.clear();
     const size_t n = in.size();
     for (size_t i = 0; i < n; ++i) {
       const Vec2 p = in[i], q = in[(i + 1) % n];
@@ -49,6 +58,11 @@ std::vector<Vec2> clipConvex(const std::vector<Vec2>& subject, const std::vector
       if ((dp >= 0) != (dq >= 0) && n > 1) out.push_back(p + (q - p) * (dp / (dp - dq)));
     }
   }
+}
+
+std::vector<Vec2> clipConvex(const std::vector<Vec2>& subject, const std::vector<Vec2>& clip) {
+  std::vector<Vec2> out, in;
+  clipConvex(subject, clip, out, in);
   return out;
 }
 

@@ -36,6 +36,7 @@ struct WheelBenchResult {
   World::Profile profile;                                ///< over the timed steps only [s]
   long generic_queries = 0, epa_fallbacks = 0;           ///< narrowphase counters, all threads
   long sat_queries = 0, sat_fallbacks = 0;               ///< polyhedron pairs by the pruned SAT
+  long sat_coherent = 0;                                 ///< ... answered by last step's certified facet
   std::string json() const;
 };
 

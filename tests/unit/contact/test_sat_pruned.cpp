@@ -120,3 +120,75 @@ TEST(PrunedSat, CrossedEdgesWithAGapWiderThanTheFaceBoundAreSeparated) {
   }
 }
 
+
+// The coherent path (last step's facet, certified minimal by a pyramid of points of A - B that
+// holds the ball of radius depth) must give the full search's answer to the bit, or decline.
+namespace {
+Answer searched(const scenes::PairCase& pc, const Vec3* guess, bool coherent, long* certified = nullptr) {
+  const detail::ConvexBody A(pc.a.ref(), pc.Xa), B(pc.b.ref(), pc.Xb);
+  Answer r;
+  const long before = narrowphaseCounters().sat_coherent;
+  EXPECT_EQ(detail::satPolyhedra(A, B, r.c, r.hit, &r.sep, guess, coherent), Status::Ok);
+  if (certified) *certified += narrowphaseCounters().sat_coherent - before;
+  return r;
+}
+void expectBitIdentical(const Answer& a, const Answer& b, const std::string& tag) {
+  ASSERT_EQ(a.hit, b.hit) << tag;
+  if (!a.hit) return;
+  EXPECT_EQ(a.c.depth_m, b.c.depth_m) << tag;
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(a.c.normal[k], b.c.normal[k]) << tag;
+    EXPECT_EQ(a.c.point_m[k], b.c.point_m[k]) << tag;
+  }
+}
+}  // namespace
+
+TEST(PrunedSat, LastStepsFacetCertifiedAfterASmallMotionIsTheSearchsAnswerToTheBit) {
+  scenes::RandomPairConfig rc;
+  rc.seed = 2026;
+  std::uint64_t st = 7;
+  long contacts = 0, certified = 0;
+  for (auto pc : scenes::randomPairs(scenes::PairType::PolyPoly, 3000, rc)) {
+    const Answer last = reference(pc);
+    if (!last.hit || last.c.depth_m < 1e-6 * pc.size_m) continue;
+    // One step later: B turned by 1e-3 rad and moved by 1e-4 of the grain size (a wheel-bed
+    // step turns a grain by ~1e-4 rad or less), so the same facet is usually still the minimum.
+    const Vec3 axis = scenes::randomRotation(st) * Vec3::UnitX();
+    pc.Xb.orientation = (Quat(Eigen::AngleAxisd(1e-3, axis)) * pc.Xb.orientation).normalized();
+    pc.Xb.position_m += 1e-4 * pc.size_m * (scenes::randomRotation(st) * Vec3::UnitX());
+    const Answer full = searched(pc, &last.c.normal, false);
+    const Answer fast = searched(pc, &last.c.normal, true, &certified);
+    expectBitIdentical(fast, full, pc.tag);
+    expectSameAnswer(pc, fast, reference(pc));
+    contacts += full.hit;
+  }
+  ASSERT_GT(contacts, 1000);
+  // The path is taken for most held contacts (1,405 of 1,669 when written; a test of only
+  // declined certificates could not fail).
+  EXPECT_GT(certified, contacts * 3 / 4) << certified << " of " << contacts;
+}
+
+// Every face of either body offered as 'last step's facet': all but the minimum must be declined
+// (a wrongly certified face would show as another depth), and the minimum taken.
+TEST(PrunedSat, AFacetThatIsNotTheMinimumIsNeverCertified) {
+  scenes::RandomPairConfig rc;
+  rc.seed = 2027;
+  long offers = 0, certified = 0;
+  for (const auto& pc : scenes::randomPairs(scenes::PairType::PolyPoly, 600, rc)) {
+    const Answer full = searched(pc, nullptr, false);
+    const auto& SA = pc.a.ref().as<ConvexPolyhedron>();
+    const auto& SB = pc.b.ref().as<ConvexPolyhedron>();
+    const Mat3 RA = pc.Xa.orientation.toRotationMatrix(), RB = pc.Xb.orientation.toRotationMatrix();
+    std::vector<Vec3> guesses;
+    for (const auto& n : SA.faceNormals()) guesses.push_back(RA * n);
+    for (const auto& n : SB.faceNormals()) guesses.push_back(-(RB * n));
+    for (const Vec3& g : guesses) {
+      const Answer with = searched(pc, &g, true, &certified), without = searched(pc, &g, false);
+      expectBitIdentical(with, without, pc.tag);
+      expectSameAnswer(pc, with, full);
+      ++offers;
+    }
+  }
+  EXPECT_GT(offers, 10000);
+  EXPECT_GT(certified, 200) << certified << " of " << offers;  // 380 of 18,630 when written
+}

@@ -117,7 +117,7 @@ struct NarrowphaseCounters {
                                ///< that fails the projected-overlap self-check for polytopes
                                ///< (answered by SAT), or a spurious 'touching' with a sphere
                                ///< involved (answered by MPR)
-  long sat_queries = 0;        ///< polyhedron pairs answered by the pruned SAT (sat_pruned.cpp)
+  long sat_queries = 0;        ///< polyhedron pairs that reached the SAT cell (sat_pruned.cpp)
   long sat_fallbacks = 0;      ///< ... of which had no overlap certificate: the unpruned SAT decided
   long sat_coherent = 0;       ///< ... of which last step's facet was certified minimal (no search)
 };

@@ -90,7 +90,7 @@ struct PlacedEdge {
 }  // namespace
 
 Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& hit, Vec3* sep_W, const Vec3* guess_W,
-                    bool coherent) {
+                    bool coherent, bool warm_early_out) {
   hit = false;
   ++narrowphaseCounters().sat_queries;
   if (A.kind != ShapeKind::Polyhedron || B.kind != ShapeKind::Polyhedron) return Status::Unsupported;
@@ -200,6 +200,7 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
       const Vec3 b = vB[kb];
       for (int k = SA.faceStart()[fa]; k < SA.faceStart()[fa + 1]; ++k) base.push_back(vA[SA.faceIndex()[k]] - b);
       if (certify(n, ov)) return true;
+      if (!(ov > tol)) return false;  // the depth is at most this face's overlap: no contact to certify
     } else if (align_b > kAligned) {  // B's face: base = A's deepest vertex - that face
       Vec3 nb;
       double db;
@@ -209,11 +210,13 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
       const Vec3 a = vA[ka];
       for (int k = SB.faceStart()[fb]; k < SB.faceStart()[fb + 1]; ++k) base.push_back(a - vB[SB.faceIndex()[k]]);
       if (certify(-nb, ov)) return true;
+      if (!(ov > tol)) return false;
     }
     // An edge pair at A's support vertex along d0 and B's along -d0: last step's, or (after a
     // face failed) the edge pair whose axis lies near that face's normal, as when an edge rests
     // on a face.
     const int ia = argminDot(vA, -d0), ib = argminDot(vB, d0);
+    if (!(d0.dot(vA[ia]) - d0.dot(vB[ib]) > tol)) return false;  // overlap along d0 bounds the depth
     const auto& EA = SA.edges();
     const auto& EB = SB.edges();
     thread_local std::vector<PlacedEdge> inc;
@@ -243,6 +246,13 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
     // return this same facet: either way this point.
     ++narrowphaseCounters().sat_coherent;
     return report(polytopeContactPointOf(vA, vB, best, U, LA, Vec3::Zero()));
+  }
+  // The warm start's exact early out, after the coherent path: a certified contact cannot be
+  // separated along any direction, so asking first would only cost the held contacts (most of
+  // the listed pairs) two support queries each.
+  if (warm_early_out && warmDirSeparates(A, B, guess_W)) {
+    if (sep_W) *sep_W = *guess_W;
+    return Status::Ok;
   }
 
   nB.resize(SB.faceNormals().size());

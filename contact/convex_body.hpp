@@ -53,9 +53,8 @@ Status satConvex(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& hit
 /// step's normal) only orders the search: the answer does not depend on it beyond rounding ties.
 /// coherent: first try the facet guess_W points at, accepted only when certified minimal (the
 /// same answer, counted as sat_coherent); otherwise, and when false, the full search.
-/// warm_early_out: before the full search, warmDirSeparates(A, B, guess_W) (then *sep_W = *guess_W).
 Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& hit, Vec3* sep_W,
-                    const Vec3* guess_W = nullptr, bool coherent = false, bool warm_early_out = false);
+                    const Vec3* guess_W = nullptr, bool coherent = false);
 
 /// Contact point of two overlapping polytopes (polyhedra/triangles) given the A->B normal.
 Vec3 polytopeContactPoint(const ConvexBody& A, const ConvexBody& B, const Vec3& n, double depth);

@@ -119,18 +119,19 @@ Status sphereTriangle(const ShapeRef& a, const Pose& Xa, const ShapeRef& b, cons
     out.push(c);
   return Status::Ok;
 }
-// Polyhedron pairs: the exact SAT with pruning (sat_pruned.cpp), with the same exact warm-start
-// early out as the generic path (last step's separating direction or normal), asked after the
-// coherent path has had its chance at a held contact.
+// Polyhedron pairs: the exact SAT with pruning (sat_pruned.cpp), after the same exact warm-start
+// early out as the generic path (last step's separating direction or normal). The early out goes
+// first: in the quick wheel bed 73 % of the listed polyhedron pairs are apart and it settles them
+// (asking the coherent path first measured 0.83x, 2026-12-20).
 Status polyPoly(const ShapeRef& a, const Pose& Xa, const ShapeRef& b, const Pose& Xb,
                 const NarrowphaseOptions& opt, Manifold& out) {
   if (!opt.analytic) return generic(a, Xa, b, Xb, opt, out);
   const detail::ConvexBody A(a, Xa), B(b, Xb);
-  if (!opt.sat_coherent && detail::warmDirSeparates(A, B, opt.warm_dir)) return Status::Ok;
+  if (detail::warmDirSeparates(A, B, opt.warm_dir)) return Status::Ok;
   Contact c;
   bool hit = false;
   Vec3 sep;
-  const Status s = detail::satPolyhedra(A, B, c, hit, &sep, opt.warm_dir, opt.sat_coherent, opt.sat_coherent);
+  const Status s = detail::satPolyhedra(A, B, c, hit, &sep, opt.warm_dir, opt.sat_coherent);
   if (s != Status::Ok) return s;
   if (hit) {
     c.sub_a = c.sub_b = c.feature_b = 0;

@@ -90,7 +90,7 @@ struct PlacedEdge {
 }  // namespace
 
 Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& hit, Vec3* sep_W, const Vec3* guess_W,
-                    bool coherent, bool warm_early_out) {
+                    bool coherent) {
   hit = false;
   ++narrowphaseCounters().sat_queries;
   if (A.kind != ShapeKind::Polyhedron || B.kind != ShapeKind::Polyhedron) return Status::Unsupported;
@@ -183,9 +183,11 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
     double align_b = -nB0[0].dot(d0_B);
     for (int f = 1; f < static_cast<int>(nB0.size()); ++f)
       if (const double x = -nB0[f].dot(d0_B); x > align_b) align_b = x, fb = f;
-    // Last step's normal is a face normal rotated by one step's relative rotation (~1e-4 rad in
-    // the wheel bed); the faces of a grain are tenths of a radian apart.
-    constexpr double kAligned = 1 - 1e-4;  // cos of 0.014 rad
+    // Last step's normal, if a face's, is that face's normal turned by one step's rotation
+    // (~1e-4 rad in the wheel bed, where a step is 2e-5 s); closer than 2e-3 rad it is tried as a
+    // face. A looser bound (0.014 rad) offered edge contacts near a face as faces, and 45 % of the
+    // face offers failed before the edge pair was tried.
+    constexpr double kAligned = 1 - 2e-6;  // cos of 2e-3 rad
     auto certify = [&](const Vec3& n, double ov) {
       if (!(ov > tol)) return false;  // touching or separated: the full search decides
       const Vec3 z = vA[argminDot(vA, n)] - vB[argminDot(vB, -n)];  // M's extreme along -n
@@ -219,19 +221,33 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
     if (!(d0.dot(vA[ia]) - d0.dot(vB[ib]) > tol)) return false;  // overlap along d0 bounds the depth
     const auto& EA = SA.edges();
     const auto& EB = SB.edges();
-    thread_local std::vector<PlacedEdge> inc;
+    // B's edges at ib, their Gauss-map ends placed; the arc normal only when a pair needs it
+    // (the same products as placeEdgeB, so the same crossing decisions as the full search).
+    struct Inc {
+      PlacedEdge g;
+      bool arc_placed;
+    };
+    thread_local std::vector<Inc> inc;
     inc.clear();
-    for (int g = 0; g < static_cast<int>(EB.size()); ++g)
-      if (EB[g][0] == ib || EB[g][1] == ib) inc.push_back(placeEdgeB(g));
+    for (int k = SB.vertexEdgeStart()[ib]; k < SB.vertexEdgeStart()[ib + 1]; ++k) {
+      const int e = SB.vertexEdges()[k];
+      const auto& g = eB[e];
+      inc.push_back({PlacedEdge{-(R * g.u), -(R * g.w), Vec3::Zero(), g.half, e}, false});
+    }
     double al = -2, ov = 0;
     Vec3 n;
     int ba = -1, bb = -1;
-    for (int e = 0; e < static_cast<int>(EA.size()); ++e) {
-      if (EA[e][0] != ia && EA[e][1] != ia) continue;
-      for (const auto& gb : inc) {
+    for (int k = SA.vertexEdgeStart()[ia]; k < SA.vertexEdgeStart()[ia + 1]; ++k) {
+      const int e = SA.vertexEdges()[k];
+      const auto& ga = eA[e];
+      for (auto& ib_e : inc) {
+        PlacedEdge& gb = ib_e.g;
+        const double cba = gb.u.dot(ga.arc), dba = gb.w.dot(ga.arc);
+        if (cba * dba >= 0) continue;  // (arcsCross, its first half before the arc is placed)
+        if (!ib_e.arc_placed) gb.arc = R * eB[gb.edge].arc, ib_e.arc_placed = true;
         Vec3 ne;
         double oe;
-        if (!arcsCross(eA[e], gb) || !edgeFacet(eA[e], gb, ne, oe)) continue;
+        if (!arcsCross(ga, gb) || !edgeFacet(ga, gb, ne, oe)) continue;
         if (ne.dot(d0) > al) al = ne.dot(d0), ba = e, bb = gb.edge, n = ne, ov = oe;
       }
     }
@@ -246,13 +262,6 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
     // return this same facet: either way this point.
     ++narrowphaseCounters().sat_coherent;
     return report(polytopeContactPointOf(vA, vB, best, U, LA, Vec3::Zero()));
-  }
-  // The warm start's exact early out, after the coherent path: a certified contact cannot be
-  // separated along any direction, so asking first would only cost the held contacts (most of
-  // the listed pairs) two support queries each.
-  if (warm_early_out && warmDirSeparates(A, B, guess_W)) {
-    if (sep_W) *sep_W = *guess_W;
-    return Status::Ok;
   }
 
   nB.resize(SB.faceNormals().size());

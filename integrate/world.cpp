@@ -409,6 +409,12 @@ void World::computeForces() {
       c.sub_a = c.sub_b = c.feature_b = 0;
       if (analytic::sphereSphere(hi.sphere_r, hi.x, hj.sphere_r, hj.x, c)) m.push(c);
       if (!hi.x.allFinite() || !hj.x.allFinite()) st = Status::NotFinite;
+    } else if (hi.kind == ShapeKind::Polyhedron && hj.kind == ShapeKind::Polyhedron && cfg_.narrowphase.analytic &&
+               (hi.x - hj.x).squaredNorm() > (hi.bound_r + hj.bound_r) * (hi.bound_r + hj.bound_r) * (1 + 1e-9)) {
+      // Bounding spheres apart: no contact, and nothing for the pair cell to find (it would only
+      // replace the warm direction, which orders its searches and never changes an answer). In
+      // the quick wheel bed most listed polyhedron pairs are apart; each would otherwise build
+      // two rotation matrices and ask two support queries of the warm direction.
     } else {
       NarrowphaseOptions opt = cfg_.narrowphase;
       opt.warm_dir = &I.warm[k];

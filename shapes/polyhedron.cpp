@@ -466,6 +466,13 @@ void ConvexPolyhedron::buildEdgeFaces() {
     g.v0 = e[0];
     edge_geom_.push_back(g);
   }
+  vertex_edge_start_.assign(vertices_.size() + 1, 0);
+  for (const auto& e : edges_) ++vertex_edge_start_[e[0] + 1], ++vertex_edge_start_[e[1] + 1];
+  for (size_t v = 0; v < vertices_.size(); ++v) vertex_edge_start_[v + 1] += vertex_edge_start_[v];
+  vertex_edges_.assign(2 * edges_.size(), -1);
+  std::vector<int> fill(vertex_edge_start_.begin(), vertex_edge_start_.end() - 1);
+  for (int k = 0; k < static_cast<int>(edges_.size()); ++k)
+    vertex_edges_[fill[edges_[k][0]]++] = k, vertex_edges_[fill[edges_[k][1]]++] = k;
 }
 
 }  // namespace interlock

@@ -51,6 +51,9 @@ class ConvexPolyhedron {
     int v0;
   };
   const std::vector<EdgeGeom>& edgeGeom() const { return edge_geom_; }
+  /// Edges at each vertex (CSR: vertexEdgeStart()[v] .. [v + 1] into vertexEdges()), derived.
+  const std::vector<int>& vertexEdgeStart() const { return vertex_edge_start_; }
+  const std::vector<int>& vertexEdges() const { return vertex_edges_; }
 
   /// argmax_{x in shape} d.x in the body frame (d != 0). Brute force: grains have few vertices.
   Vec3 support(const Vec3& d) const { return vertices_[supportIndex(d)]; }
@@ -75,6 +78,7 @@ class ConvexPolyhedron {
   std::vector<std::array<int, 2>> edges_;
   std::vector<std::array<int, 2>> edge_faces_;
   std::vector<EdgeGeom> edge_geom_;
+  std::vector<int> vertex_edge_start_, vertex_edges_;
   void buildEdgeFaces();
   double bounding_radius_ = 0;
   MassProperties unit_;

@@ -104,6 +104,9 @@ struct NarrowphaseOptions {
   /// Polyhedron pairs: try the facet warm_dir points at before searching, kept only when
   /// certified minimal (contact/sat_pruned.cpp). Off: every query searches (the same answers).
   bool sat_coherent = true;
+  /// Out (polyhedron pairs): when warm_dir proved the pair separated, the gap along it [m] (the
+  /// caller may skip the pair while the bodies' motion stays below it); else left as it is.
+  double* warm_gap = nullptr;
 };
 
 /// Outcome of one query. Anything but Ok is a backend failure; callers count and report it.

@@ -70,6 +70,18 @@ struct World::Impl {
   std::vector<int> pair_contacts;
   std::vector<double> pair_overlap;
   std::vector<Vec3> x_at_build;
+  // Polyhedron pairs apart along their warm direction: a speed-only cache, never checkpointed
+  // (it cannot change an answer). travel[i] bounds how far any point of grain i has moved since
+  // the run (or load) began: the sum of |dx| + bounding radius x rotation angle per step [m]. A
+  // pair found apart by a gap g along its (fixed, world) warm direction stays apart along it
+  // while the two grains' travel since then is below g; apart[k] holds g + both travels at that
+  // check, less a margin, or -inf.
+  std::vector<double> travel, apart;
+  // Where each grain was left by the last drift: a pose changed from outside between steps
+  // (state() is writable) would escape `travel`, so it clears every pair's certificate.
+  std::vector<Vec3> x_end;
+  std::vector<Quat> q_end;
+  bool track_travel = false;
   std::vector<int> adj_off, adj;  // per particle: its pairs, 2 * pair + (0: as i, 1: as j), in pair order
   double skin = 0;
   std::vector<int> wall_off;
@@ -351,6 +363,7 @@ void World::rebuildNeighbours() {
   I.pair_out.assign(I.pairs.size(), {});
   I.pair_contacts = std::move(contacts);
   I.pair_overlap.assign(I.pairs.size(), 0.0);
+  I.apart.assign(I.pairs.size(), -kInf);
   I.x_at_build = s_.x;
   // Per-particle pair lists in pair order: the force sum then runs in parallel over particles
   // and still adds each particle's terms in one fixed order (bit-identical at any thread count).
@@ -384,6 +397,14 @@ void World::computeForces() {
     return interaction::Body{h.x, h.v, h.w, h.m, h.I};
   };
   const int np = static_cast<int>(I.pairs.size());
+  if (I.travel.size() != static_cast<size_t>(n)) {  // a new world, a load, or grains added
+    I.track_travel = false;
+    for (int i = 0; i < n; ++i) I.track_travel = I.track_travel || refs_[s_.shape[i]].kind == ShapeKind::Polyhedron;
+    I.travel.assign(n, 0.0);
+    I.x_end = s_.x, I.q_end = s_.q;
+    I.apart.assign(np, -kInf);
+  }
+  if (I.apart.size() != static_cast<size_t>(np)) I.apart.assign(np, -kInf);
   const double tp0 = omp_get_wtime();
 #pragma omp parallel num_threads(cfg_.threads)
   {
@@ -403,22 +424,30 @@ void World::computeForces() {
     Status st = Status::Ok;
     const Hot& hi = I.hot[p.i];
     const Hot& hj = I.hot[p.j];
+    const bool poly_poly = hi.kind == ShapeKind::Polyhedron && hj.kind == ShapeKind::Polyhedron && cfg_.narrowphase.analytic;
     if (hi.kind == ShapeKind::Sphere && hj.kind == ShapeKind::Sphere && cfg_.narrowphase.analytic) {
       // Sphere pairs (most of a sphere bed): the table's analytic cell, called directly.
       Contact c;
       c.sub_a = c.sub_b = c.feature_b = 0;
       if (analytic::sphereSphere(hi.sphere_r, hi.x, hj.sphere_r, hj.x, c)) m.push(c);
       if (!hi.x.allFinite() || !hj.x.allFinite()) st = Status::NotFinite;
-    } else if (hi.kind == ShapeKind::Polyhedron && hj.kind == ShapeKind::Polyhedron && cfg_.narrowphase.analytic &&
-               (hi.x - hj.x).squaredNorm() > (hi.bound_r + hj.bound_r) * (hi.bound_r + hj.bound_r) * (1 + 1e-9)) {
-      // Bounding spheres apart: no contact, and nothing for the pair cell to find (it would only
-      // replace the warm direction, which orders its searches and never changes an answer). In
-      // the quick wheel bed most listed polyhedron pairs are apart; each would otherwise build
-      // two rotation matrices and ask two support queries of the warm direction.
+    } else if (poly_poly && (I.apart[k] > I.travel[p.i] + I.travel[p.j] ||
+                             (hi.x - hj.x).squaredNorm() > (hi.bound_r + hj.bound_r) * (hi.bound_r + hj.bound_r) * (1 + 1e-9))) {
+      // Still apart along the warm direction (the gap found then exceeds both grains' travel
+      // since), or bounding spheres apart: no contact, and nothing for the pair cell to find
+      // (it would only leave the warm direction as it is, or replace it, which orders its
+      // searches and never changes an answer). In the quick wheel bed 73 % of the listed
+      // polyhedron pairs are apart; each would otherwise build two rotation matrices and ask two
+      // support queries of the warm direction.
     } else {
       NarrowphaseOptions opt = cfg_.narrowphase;
       opt.warm_dir = &I.warm[k];
+      double gap = 0;
+      if (poly_poly) opt.warm_gap = &gap;
       st = collide(refs_[s_.shape[p.i]], poseOf(s_, p.i), refs_[s_.shape[p.j]], poseOf(s_, p.j), opt, m);
+      // Margin 1e-9 of the grains' size: the early out's own rounding is ~1e-16 of it.
+      if (poly_poly)
+        I.apart[k] = gap > 0 ? gap - 1e-9 * (hi.bound_r + hj.bound_r) + I.travel[p.i] + I.travel[p.j] : -kInf;
     }
     double worst = st == Status::Ok ? 0.0 : kInf;  // a failed query stops the run (guard)
     if (m.n > 0) {
@@ -656,14 +685,26 @@ void World::step(int nsteps) {
     const double t0 = omp_get_wtime();
     // Kick, drift and the largest displacement since the list was built, in one pass.
     double maxd2 = 0;
-#pragma omp parallel for schedule(static) num_threads(cfg_.threads) reduction(max : maxd2)
+    const bool track = I.track_travel && I.travel.size() == static_cast<size_t>(n);
+    bool moved_outside = false;
+#pragma omp parallel for schedule(static) num_threads(cfg_.threads) reduction(max : maxd2) reduction(|| : moved_outside)
     for (int i = 0; i < n; ++i) {
       s_.v[i] += (0.5 * h * s_.inv_mass[i]) * s_.f[i];
       s_.L[i] += (0.5 * h) * s_.tau[i];
+      if (track && !(s_.x[i] == I.x_end[i] && s_.q[i].coeffs() == I.q_end[i].coeffs())) moved_outside = true;
       s_.x[i] += h * s_.v[i];
-      s_.q[i] = rotateFree(s_.q[i], s_.L[i], s_.inv_inertia[i], h);
+      const Quat q0 = s_.q[i];
+      s_.q[i] = rotateFree(q0, s_.L[i], s_.inv_inertia[i], h);
       maxd2 = std::max(maxd2, (s_.x[i] - I.x_at_build[i]).squaredNorm());
+      if (track) {
+        // A point at radius r turned by the step's rotation dq = q1 q0* moves 2 |vec(dq)| r (the
+        // chord); the 1e-9 covers the rounding of these few products.
+        const Quat dq = s_.q[i] * q0.conjugate();
+        I.travel[i] += ((h * s_.v[i]).norm() + 2 * s_.bound_r[i] * dq.vec().norm()) * (1 + 1e-9);
+        I.x_end[i] = s_.x[i], I.q_end[i] = s_.q[i];
+      }
     }
+    if (moved_outside) std::fill(I.apart.begin(), I.apart.end(), -kInf);
     for (auto& p : planes_) p.X.position_m += h * p.velocity;
     for (auto& m : meshes_) {
       m.X.position_m += h * m.velocity;

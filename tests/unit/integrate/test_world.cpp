@@ -222,3 +222,36 @@ TEST(WorldBookkeeping, EndedContactLeavesNoTangentialHistory) {
   EXPECT_GT(Fz, 0.0);
   EXPECT_LT(std::abs(w.planeLoad(0).force.x()), 1e-12 * Fz);
 }
+
+// Polyhedron pairs found apart along their warm direction are skipped while both grains' travel
+// stays below the gap (a speed-only cache). A grain moved from outside between steps (state() is
+// writable) escapes that travel, so the cache must not hide the contact it makes; and grains that
+// drift into contact under their own motion must be found too.
+TEST(World, PolyhedronPairsKeptApartByTheGapCacheStillMeetWhenMovedOrDrifting) {
+  const double a = 0.01;
+  for (bool teleport : {true, false}) {
+    WorldConfig cfg;
+    cfg.gravity = Vec3::Zero();
+    World w(cfg);
+    const int m = w.addMaterial(elastic(1e7));
+    const int s = w.addShape(ConvexPolyhedron::box(Vec3::Constant(a)));
+    Pose X;
+    w.addParticle(s, m, X);
+    X.position_m = Vec3(a + 2e-4, 0, 0);  // 0.2 mm gap along x: listed (skin), apart
+    w.addParticle(s, m, X, teleport ? Vec3::Zero() : Vec3(-0.1, 0, 0));
+    w.setTimeStep(1e-5);
+    w.step(3);  // the early out finds the gap along x and caches it
+    ASSERT_EQ(w.contactCounts()[1], 0);
+    if (teleport) {
+      w.state().x[1].x() = a - 1e-5;  // 10 um into the first box
+      w.step();
+      EXPECT_EQ(w.contactCounts()[1], 1) << "a grain moved between steps must be found in contact";
+    } else {
+      int k = 0;
+      while (w.contactCounts()[1] == 0 && k < 400) w.step(), ++k;  // 0.1 m/s closes 0.2 mm in ~200 steps
+      const double overlap = a - (w.state().x[1].x() - w.state().x[0].x());
+      EXPECT_EQ(w.contactCounts()[1], 1);
+      EXPECT_LT(overlap, 2 * 0.1 * 1e-5) << "contact found late, " << k << " steps";
+    }
+  }
+}

@@ -48,46 +48,53 @@ Vec3 polytopeContactPointOf(const std::vector<Vec3>& VA, const std::vector<Vec3>
   // Feature of each body inside the overlap slab hB <= n.x <= hA, projected on the plane.
   // Per-thread buffers: this runs for every contact in the pair loop, where allocations cost
   // more than the geometry.
-  thread_local std::vector<Vec2> qbuf, FA, FB, clipped, clip_scratch;
+  thread_local std::vector<Vec2> qA, qB, FA, FB, clipped, clip_scratch;
   thread_local std::vector<int> hull_idx, hull_scratch;
-  auto feature = [&](const std::vector<Vec3>& V, bool isA, std::vector<Vec2>& hull) {
-    std::vector<Vec2>& q = qbuf;
+  auto slab = [&](const std::vector<Vec3>& V, bool isA, std::vector<Vec2>& q) {
     q.clear();
     for (const auto& x : V) {
       const double h = n.dot(x);
       if (isA ? h >= hB - tol : h <= hA + tol) q.emplace_back(e1.dot(x), e2.dot(x));
     }
+  };
+  auto hullOf = [&](const std::vector<Vec2>& q, std::vector<Vec2>& hull) {
     hull.clear();
     geom2::convexHull(q, 1e-12 * L * L, hull_idx, hull_scratch);
     for (int i : hull_idx) hull.push_back(q[i]);
     if (hull.empty() && !q.empty()) hull.push_back(q[0]);
   };
-  feature(VA, true, FA);
-  feature(VB, false, FB);
+  slab(VA, true, qA);
+  slab(VB, false, qB);
+  // A feature's hull is one point exactly when its slab holds one point (the hull of two or more
+  // keeps two at least), so a vertex against anything needs no hull: the most common contact.
   Vec2 c2;
-  if (FA.size() == 1) {
-    c2 = FA[0];
-  } else if (FB.size() == 1) {
-    c2 = FB[0];
-  } else if (FA.size() == 2 && FB.size() == 2) {
-    // Edge-edge: crossing point of the two projected edges (parallel: middle of the four).
-    const Vec2 p = FA[0], r = FA[1] - FA[0], q = FB[0], s = FB[1] - FB[0];
-    const double den = r.x() * s.y() - r.y() * s.x();
-    if (std::abs(den) > 1e-12 * r.norm() * s.norm()) {
-      const double t = ((q - p).x() * s.y() - (q - p).y() * s.x()) / den;
-      c2 = p + std::clamp(t, 0.0, 1.0) * r;
-    } else {
-      c2 = 0.25 * (FA[0] + FA[1] + FB[0] + FB[1]);
-    }
+  if (qA.size() == 1) {
+    c2 = qA[0];
+  } else if (qB.size() == 1) {
+    c2 = qB[0];
   } else {
-    if (FB.size() >= 3)
-      geom2::clipConvex(FA, FB, clipped, clip_scratch);
-    else
-      geom2::clipConvex(FB, FA, clipped, clip_scratch);
-    if (!clipped.empty())
-      c2 = geom2::centroid(clipped);
-    else
-      c2 = 0.5 * (geom2::centroid(FA) + geom2::centroid(FB));
+    hullOf(qA, FA);
+    hullOf(qB, FB);
+    if (FA.size() == 2 && FB.size() == 2) {
+      // Edge-edge: crossing point of the two projected edges (parallel: middle of the four).
+      const Vec2 p = FA[0], r = FA[1] - FA[0], q = FB[0], s = FB[1] - FB[0];
+      const double den = r.x() * s.y() - r.y() * s.x();
+      if (std::abs(den) > 1e-12 * r.norm() * s.norm()) {
+        const double t = ((q - p).x() * s.y() - (q - p).y() * s.x()) / den;
+        c2 = p + std::clamp(t, 0.0, 1.0) * r;
+      } else {
+        c2 = 0.25 * (FA[0] + FA[1] + FB[0] + FB[1]);
+      }
+    } else {
+      if (FB.size() >= 3)
+        geom2::clipConvex(FA, FB, clipped, clip_scratch);
+      else
+        geom2::clipConvex(FB, FA, clipped, clip_scratch);
+      if (!clipped.empty())
+        c2 = geom2::centroid(clipped);
+      else
+        c2 = 0.5 * (geom2::centroid(FA) + geom2::centroid(FB));
+    }
   }
   return origin + e1 * c2.x() + e2 * c2.y() + n * (0.5 * (hA + hB));
 }

@@ -10,9 +10,10 @@ realisations: 3            # bed seeds 1, 2, 3 per column (a column may say fewe
 columns:
   - {name: sphere, set: {bed: {grain: {shape: sphere}}}}
   - {name: trisphere}      # the quick preset itself (Johnson et al.'s grain)
-  # polyhedra under the 70 GPa wheel need half the step (docs/studies.md); a case cost ~15 tri-sphere
-  # cases when this was run, so one realisation here: its SEs are its windows' and miss the bed-to-bed
-  # scatter. (Since 2026-12-20's contact speed-ups a case costs ~3: more realisations are affordable.)
+  # polyhedra under the 70 GPa wheel need half the step (docs/studies.md); a case cost ~7 tri-sphere
+  # cases in the verdict's run (docs/shape_question.md), so one realisation here: its SEs are its
+  # windows' and miss the bed-to-bed scatter. (After 2026-12-20's contact speed-ups a polyhedral Ding
+  # case cost ~3 tri-sphere ones: more realisations are now affordable.)
   - {name: polyhedron, set: {bed: {grain: {shape: polyhedron}}, rig: {dt_scale: 0.5}}, realisations: 1}
   # the paper's second recommendation: d uniform in [9.9, 19.9] mm about the same median. Its
   # largest grains need a layer of 2 x 19.9 mm, so this column settles the 60 mm bed as one layer

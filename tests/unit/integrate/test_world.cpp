@@ -255,3 +255,69 @@ TEST(World, PolyhedronPairsKeptApartByTheGapCacheStillMeetWhenMovedOrDrifting) {
     }
   }
 }
+
+// The polyhedron caches (the gap per pair, the travel per grain) are not checkpointed: a pile of
+// angular grains resumed from a checkpoint, or stepped on another number of threads, must still
+// reach the uninterrupted run's state bit for bit.
+TEST(World, AngularPileResumedOrThreadedMatchesTheUninterruptedRunBitForBit) {
+  auto build = [](int threads) {
+    WorldConfig cfg;
+    cfg.threads = threads;
+    auto w = std::make_unique<World>(cfg);
+    laws::Material mat = elastic(5e7);
+    mat.restitution = 0.5, mat.friction = 0.5;
+    const int m = w->addMaterial(mat);
+    std::vector<int> shapes;
+    for (std::uint64_t t = 1; t <= 4; ++t) {
+      AngularGrainParams g;
+      g.equivalent_diameter_m = 0.004, g.elongation = 0.8, g.flatness = 0.8, g.seed = t;
+      shapes.push_back(w->addShape(generateAngularGrain(g)));
+    }
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (int k = 0; k < 64; ++k) {  // a 4 x 4 x 4 lattice at 5.5 mm, thrown at each other in a box
+      Pose X;
+      X.position_m = Vec3(0.0055 * (k % 4), 0.0055 * (k / 4 % 4), 0.003 + 0.0055 * (k / 16));
+      X.orientation = Quat(Eigen::AngleAxisd(3 * u(rng), Vec3(u(rng), u(rng), u(rng)).normalized()));
+      w->addParticle(shapes[k % 4], m, X, 0.3 * Vec3(u(rng), u(rng), u(rng)));
+    }
+    PlaneWall floor;
+    floor.name = "floor", floor.material = m;
+    w->addPlane(floor);
+    // Side walls 3 mm outside the lattice (solid beyond, z <= 0 in each wall's frame).
+    const double lo = -0.003, hi = 3 * 0.0055 + 0.003;
+    for (int side = 0; side < 4; ++side) {
+      PlaneWall wall;
+      wall.name = "side", wall.material = m;
+      const Vec3 inward[4] = {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0)};
+      const Vec3 at[4] = {Vec3(lo, 0, 0), Vec3(hi, 0, 0), Vec3(0, lo, 0), Vec3(0, hi, 0)};
+      wall.X.orientation = Quat::FromTwoVectors(Vec3::UnitZ(), inward[side]);
+      wall.X.position_m = at[side];
+      w->addPlane(wall);
+    }
+    w->setTimeStep(5e-6);
+    return w;
+  };
+  auto w = build(1);
+  w->step(8000);  // 40 ms: the first grains have landed
+  double settled_contacts = 0;
+  const std::uint64_t straight = [&] {
+    auto x = build(1);
+    x->step(16000);
+    settled_contacts = x->contactsPerParticle();
+    return x->stateHash();
+  }();
+  binio::Writer wr;
+  w->save(wr);
+  const std::string bytes = wr.bytes();
+  for (int threads : {1, 2}) {
+    binio::Reader r(bytes.data(), bytes.size(), "pile checkpoint");
+    auto resumed = World::load(r, threads);
+    resumed->step(8000);
+    EXPECT_EQ(resumed->stateHash(), straight) << threads << " thread(s)";
+  }
+  auto two = build(2);
+  two->step(16000);
+  EXPECT_EQ(two->stateHash(), straight);
+  EXPECT_GT(settled_contacts, 1.0) << "the pile must be in contact for this to test anything";
+}

@@ -71,17 +71,18 @@ struct World::Impl {
   std::vector<double> pair_overlap;
   std::vector<Vec3> x_at_build;
   // Polyhedron pairs apart along their warm direction: a speed-only cache, never checkpointed
-  // (it cannot change an answer). travel[i] bounds how far any point of grain i has moved since
-  // the run (or load) began: the sum of |dx| + bounding radius x rotation angle per step [m]. A
-  // pair found apart by a gap g along its (fixed, world) warm direction stays apart along it
-  // while the two grains' travel since then is below g; apart[k] holds g + both travels at that
-  // check, less a margin, or -inf.
+  // (it cannot change an answer), kept only in worlds with polyhedra. travel[i] bounds how far
+  // any point of grain i has moved since the run (or load) began: the sum over steps of |dx| plus
+  // the chord of the step's rotation at the bounding radius [m]. A pair found apart by a gap g
+  // along its (fixed, world) warm direction stays apart along it while the two grains' travel
+  // since then is below g; apart[k] holds g + both travels at that check, less a margin, or -inf.
   std::vector<double> travel, apart;
   // Where each grain was left by the last drift: a pose changed from outside between steps
   // (state() is writable) would escape `travel`, so it clears every pair's certificate.
   std::vector<Vec3> x_end;
   std::vector<Quat> q_end;
   bool track_travel = false;
+  size_t tracked_n = static_cast<size_t>(-1);  // the grain count track_travel was decided for
   std::vector<int> adj_off, adj;  // per particle: its pairs, 2 * pair + (0: as i, 1: as j), in pair order
   double skin = 0;
   std::vector<int> wall_off;
@@ -363,7 +364,7 @@ void World::rebuildNeighbours() {
   I.pair_out.assign(I.pairs.size(), {});
   I.pair_contacts = std::move(contacts);
   I.pair_overlap.assign(I.pairs.size(), 0.0);
-  I.apart.assign(I.pairs.size(), -kInf);
+  if (I.track_travel) I.apart.assign(I.pairs.size(), -kInf);
   I.x_at_build = s_.x;
   // Per-particle pair lists in pair order: the force sum then runs in parallel over particles
   // and still adds each particle's terms in one fixed order (bit-identical at any thread count).
@@ -397,14 +398,16 @@ void World::computeForces() {
     return interaction::Body{h.x, h.v, h.w, h.m, h.I};
   };
   const int np = static_cast<int>(I.pairs.size());
-  if (I.travel.size() != static_cast<size_t>(n)) {  // a new world, a load, or grains added
+  if (I.tracked_n != static_cast<size_t>(n)) {  // a new world, a load, or grains added
+    I.tracked_n = n;
     I.track_travel = false;
     for (int i = 0; i < n; ++i) I.track_travel = I.track_travel || refs_[s_.shape[i]].kind == ShapeKind::Polyhedron;
-    I.travel.assign(n, 0.0);
-    I.x_end = s_.x, I.q_end = s_.q;
-    I.apart.assign(np, -kInf);
+    I.travel.assign(I.track_travel ? n : 0, 0.0);
+    I.x_end = I.track_travel ? s_.x : std::vector<Vec3>{};
+    I.q_end = I.track_travel ? s_.q : std::vector<Quat>{};
+    I.apart.assign(I.track_travel ? np : 0, -kInf);
   }
-  if (I.apart.size() != static_cast<size_t>(np)) I.apart.assign(np, -kInf);
+  if (I.track_travel && I.apart.size() != static_cast<size_t>(np)) I.apart.assign(np, -kInf);
   const double tp0 = omp_get_wtime();
 #pragma omp parallel num_threads(cfg_.threads)
   {

@@ -64,8 +64,9 @@ Vec3 polytopeContactPointOf(const std::vector<Vec3>& VA, const std::vector<Vec3>
                             double L, const Vec3& origin);
 
 /// The warm start's exact early out: last step's direction `warm` (A -> B, any length; null or
-/// zero: none) proves the pair separated when the projections along it do not overlap.
-bool warmDirSeparates(const ConvexBody& A, const ConvexBody& B, const Vec3* warm);
+/// zero: none) proves the pair separated when the projections along it do not overlap. Then
+/// *gap (if given) is the gap between them along it [m].
+bool warmDirSeparates(const ConvexBody& A, const ConvexBody& B, const Vec3* warm, double* gap = nullptr);
 
 /// Overlap of the projections of A and B along unit n (A->B): h_A(n) + h_B(-n) [m]. The
 /// penetration depth is the minimum of this over all directions; a backend's normal is a valid

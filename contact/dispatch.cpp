@@ -127,13 +127,7 @@ Status polyPoly(const ShapeRef& a, const Pose& Xa, const ShapeRef& b, const Pose
                 const NarrowphaseOptions& opt, Manifold& out) {
   if (!opt.analytic) return generic(a, Xa, b, Xb, opt, out);
   const detail::ConvexBody A(a, Xa), B(b, Xb);
-  if (opt.warm_dir && opt.warm_dir->squaredNorm() > 0) {  // warmDirSeparates, keeping the overlap
-    const double ov = detail::projectedOverlap(A, B, opt.warm_dir->normalized());
-    if (ov < 0) {
-      if (opt.warm_gap) *opt.warm_gap = -ov;
-      return Status::Ok;
-    }
-  }
+  if (detail::warmDirSeparates(A, B, opt.warm_dir, opt.warm_gap)) return Status::Ok;
   Contact c;
   bool hit = false;
   Vec3 sep;

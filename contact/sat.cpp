@@ -58,8 +58,12 @@ double projectedOverlap(const ConvexBody& A, const ConvexBody& B, const Vec3& n)
   return n.dot(A.support(n, o)) - n.dot(B.support(-n, o));
 }
 
-bool warmDirSeparates(const ConvexBody& A, const ConvexBody& B, const Vec3* warm) {
-  return warm && warm->squaredNorm() > 0 && projectedOverlap(A, B, warm->normalized()) < 0;
+bool warmDirSeparates(const ConvexBody& A, const ConvexBody& B, const Vec3* warm, double* gap) {
+  if (!warm || !(warm->squaredNorm() > 0)) return false;
+  const double ov = projectedOverlap(A, B, warm->normalized());
+  if (!(ov < 0)) return false;
+  if (gap) *gap = -ov;
+  return true;
 }
 
 Status satConvex(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& hit) {

@@ -149,12 +149,20 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
     const auto& g = eB[e];
     return PlacedEdge{-(R * g.u), -(R * g.w), R * g.arc, g.half, e};
   };
-  // Gauss-map arcs (u_a, w_a) and (u_b, w_b) (B's reversed) cross: a facet of A - B.
-  auto arcsCross = [](const ConvexPolyhedron::EdgeGeom& ga, const PlacedEdge& gb) {
-    const double cba = gb.u.dot(ga.arc), dba = gb.w.dot(ga.arc);
-    if (cba * dba >= 0) return false;
+  // Gauss-map arcs (u_a, w_a) and (u_b, w_b) (B's reversed) cross: a facet of A - B. In two
+  // halves: B's ends on either side of A's great circle (which needs no B arc normal), then A's
+  // ends on either side of B's, on the same side as the crossing.
+  auto bStraddlesA = [](const ConvexPolyhedron::EdgeGeom& ga, const PlacedEdge& gb, double& cba) {
+    cba = gb.u.dot(ga.arc);
+    return !(cba * gb.w.dot(ga.arc) >= 0);
+  };
+  auto aStraddlesB = [](const ConvexPolyhedron::EdgeGeom& ga, const PlacedEdge& gb, double cba) {
     const double adc = ga.u.dot(gb.arc), bdc = ga.w.dot(gb.arc);
     return !(adc * bdc >= 0 || cba * bdc <= 0);
+  };
+  auto arcsCross = [&](const ConvexPolyhedron::EdgeGeom& ga, const PlacedEdge& gb) {
+    double cba;
+    return bStraddlesA(ga, gb, cba) && aStraddlesB(ga, gb, cba);
   };
   // The edge pair's axis (outward from A) and overlap; false for parallel edges (no new facet).
   auto edgeFacet = [&](const ConvexPolyhedron::EdgeGeom& ga, const PlacedEdge& gb, Vec3& n, double& ov) {
@@ -242,12 +250,12 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
       const auto& ga = eA[e];
       for (auto& ib_e : inc) {
         PlacedEdge& gb = ib_e.g;
-        const double cba = gb.u.dot(ga.arc), dba = gb.w.dot(ga.arc);
-        if (cba * dba >= 0) continue;  // (arcsCross, its first half before the arc is placed)
+        double cba;
+        if (!bStraddlesA(ga, gb, cba)) continue;
         if (!ib_e.arc_placed) gb.arc = R * eB[gb.edge].arc, ib_e.arc_placed = true;
         Vec3 ne;
         double oe;
-        if (!arcsCross(ga, gb) || !edgeFacet(ga, gb, ne, oe)) continue;
+        if (!aStraddlesB(ga, gb, cba) || !edgeFacet(ga, gb, ne, oe)) continue;
         if (ne.dot(d0) > al) al = ne.dot(d0), ba = e, bb = gb.edge, n = ne, ov = oe;
       }
     }

@@ -60,12 +60,6 @@ void clipConvex(const std::vector<Vec2>& subject, const std::vector<Vec2>& clip,
   }
 }
 
-std::vector<Vec2> clipConvex(const std::vector<Vec2>& subject, const std::vector<Vec2>& clip) {
-  std::vector<Vec2> out, in;
-  clipConvex(subject, clip, out, in);
-  return out;
-}
-
 Vec2 centroid(const std::vector<Vec2>& p) {
   double A = 0;
   Vec2 c = Vec2::Zero(), mean = Vec2::Zero();

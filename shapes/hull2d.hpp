@@ -14,9 +14,8 @@ std::vector<int> convexHull(const std::vector<Vec2>& q, double tol);
 /// The same into `hull`, with `scratch` for the sort (no allocation once the buffers are warm).
 void convexHull(const std::vector<Vec2>& q, double tol, std::vector<int>& hull, std::vector<int>& scratch);
 
-/// Clips convex polygon `subject` (CCW) by convex polygon `clip` (CCW, >= 3 vertices).
-std::vector<Vec2> clipConvex(const std::vector<Vec2>& subject, const std::vector<Vec2>& clip);
-/// The same into `out`, with `scratch` between the clip edges.
+/// Clips convex polygon `subject` (CCW) by convex polygon `clip` (CCW, >= 3 vertices) into
+/// `out`, with `scratch` between the clip edges (no allocation once the buffers are warm).
 void clipConvex(const std::vector<Vec2>& subject, const std::vector<Vec2>& clip, std::vector<Vec2>& out,
                 std::vector<Vec2>& scratch);
 

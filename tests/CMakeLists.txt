@@ -85,12 +85,19 @@ set_tests_properties(cli.sweep_parallel_mpi_resume_and_bad_configs PROPERTIES LA
 add_test(NAME cli.diagnose_outputs_shared_runs_and_bad_input COMMAND ${CMAKE_COMMAND}
   -DCMD=${CLI} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/diagnose_case -P ${CMAKE_CURRENT_SOURCE_DIR}/diagnose_cli_case.cmake)
 set_tests_properties(cli.diagnose_outputs_shared_runs_and_bad_input PROPERTIES LABELS regression TIMEOUT 1200)
+# The CLI bounds OpenMP's spin-wait (libgomp's default makes a run 5-50x slower beside other busy
+# processes, as in this suite's own parallel tiers) and leaves a user's setting alone.
+find_program(BASH bash REQUIRED)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/omp_wait_case)
+add_test(NAME cli.openmp_waits_are_bounded_unless_the_user_sets_them COMMAND ${BASH}
+  ${CMAKE_CURRENT_SOURCE_DIR}/omp_wait.sh ${CLI} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/omp_wait_case)
+set_tests_properties(cli.openmp_waits_are_bounded_unless_the_user_sets_them PROPERTIES LABELS unit)
+
 # Science tier: hidden effects end to end on simulator-made data (rolling resistance, a size
 # distribution no candidate has, none); ~10 min on 2 cores. `ctest -L science` runs it alone.
 # Kill tier (label `kill`, ~2.5 min): SIGKILL in the middle of checkpoint, bed and result writes
 # (injected), at random times and on one MPI rank; every resumed run must end byte-identical to an
 # uninterrupted one; damaged checkpoints are refused; a full disk stops the run cleanly.
-find_program(BASH bash REQUIRED)
 add_test(NAME kill.resumed_runs_match_uninterrupted_ones_byte_for_byte COMMAND ${BASH}
   ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.sh ${CLI} ${CMAKE_CURRENT_BINARY_DIR}/kill_case ${INTERLOCK_MPIEXEC})
 set_tests_properties(kill.resumed_runs_match_uninterrupted_ones_byte_for_byte PROPERTIES LABELS kill TIMEOUT 900 COST 5000)

@@ -2,7 +2,10 @@
 // interlock: command-line entry point. Each subcommand reports bad input with the file, the
 // field and the fix, and exits non-zero.
 #include <CLI/CLI.hpp>
+#include <unistd.h>
+
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <iostream>
@@ -67,7 +70,27 @@ CLI::App* addFarmCommand(CLI::App& app, const std::string& name, const std::stri
 }
 }  // namespace
 
+namespace {
+/// OpenMP threads that wait at a barrier spin before they sleep: libgomp's default is 300,000
+/// turns (about a millisecond). With more runnable threads than cores - two interlock jobs on one
+/// machine, a CI runner with tests in parallel - the waiting threads spend the time slices the
+/// thread they wait for needs: measured on a 2-core VM beside two busy single-thread processes, the
+/// quick sphere wheel case ran 15-27 us per grain-step instead of 0.5-1.2, and a small bed 7x slower
+/// (docs/engine.md, "OpenMP waits"). 1,000 turns (a few microseconds) keep the uncontended speed
+/// of wheel-sized scenes and lose most of that. libgomp reads the setting once, as it loads, so it has to be in the
+/// environment before this program starts: the program runs itself again, once, with it set. A
+/// user's own OMP_WAIT_POLICY or GOMP_SPINCOUNT is left alone.
+void boundOpenMpSpinning(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT")) return;
+  if (setenv("GOMP_SPINCOUNT", "1000", 1) != 0) return;
+  execv("/proc/self/exe", argv);
+  // No /proc (or exec refused): go on with the default waits; results are the same, only the
+  // speed under contention differs.
+}
+}  // namespace
+
 int main(int argc, char** argv) {
+  boundOpenMpSpinning(argv);
   CLI::App app{"interlock: DEM with polyhedral, tri-sphere and sphere grains"};
   app.require_subcommand(1);
 

@@ -68,18 +68,16 @@ CLI::App* addFarmCommand(CLI::App& app, const std::string& name, const std::stri
   if (!report_help.empty()) c->add_flag("--report", f.report, report_help);
   return c;
 }
-}  // namespace
 
-namespace {
 /// OpenMP threads that wait at a barrier spin before they sleep: libgomp's default is 300,000
-/// turns (about a millisecond). With more runnable threads than cores - two interlock jobs on one
-/// machine, a CI runner with tests in parallel - the waiting threads spend the time slices the
-/// thread they wait for needs: measured on a 2-core VM beside two busy single-thread processes, the
-/// quick sphere wheel case ran 15-27 us per grain-step instead of 0.5-1.2, and a small bed 7x slower
-/// (docs/engine.md, "OpenMP waits"). 1,000 turns (a few microseconds) keep the uncontended speed
-/// of wheel-sized scenes and lose most of that. libgomp reads the setting once, as it loads, so it has to be in the
-/// environment before this program starts: the program runs itself again, once, with it set. A
-/// user's own OMP_WAIT_POLICY or GOMP_SPINCOUNT is left alone.
+/// turns (about a millisecond). With more runnable threads than cores (two interlock jobs on one
+/// machine, a CI runner with tests in parallel) the waiting threads spend the time slices the
+/// thread they wait for needs. On a 2-core VM beside two busy single-thread processes, the quick
+/// sphere wheel case ran 23.5 us per grain-step under the default against 0.74 under 1,000 turns,
+/// the polyhedral one 29.5 against 4.4; alone the two were within 3 % (docs/engine.md,
+/// "OpenMP waits"). libgomp reads the setting once, as it loads, so it has to be in the
+/// environment before this program starts: the program runs itself again, once, with it set.
+/// A user's own OMP_WAIT_POLICY or GOMP_SPINCOUNT is left alone.
 void boundOpenMpSpinning(char** argv) {
   if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT")) return;
   if (setenv("GOMP_SPINCOUNT", "1000", 1) != 0) return;

@@ -14,8 +14,8 @@
 # usage: tests/kill_resume.sh INTERLOCK_CLI WORK [MPIEXEC]
 set -uo pipefail
 # ctest runs this beside the science tier on 2 cores: its 2-thread runs then share the cores with
-# other busy processes, where spinning OpenMP waits (even the CLI's bounded 1,000 turns) make the
-# tiny beds here 2-20x slower (docs/engine.md, "OpenMP waits"). Sleeping waits keep it well inside
+# other busy processes. There, spinning OpenMP waits, even the CLI's bounded 1,000 turns, made a
+# tiny bed about 3x slower than sleeping waits (docs/engine.md, "OpenMP waits"). Sleeping waits keep it well inside
 # its time limit; what it checks (resumes byte for byte) does not depend on how threads wait.
 export OMP_WAIT_POLICY=passive
 CLI=$1

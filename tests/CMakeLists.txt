@@ -85,7 +85,7 @@ set_tests_properties(cli.sweep_parallel_mpi_resume_and_bad_configs PROPERTIES LA
 add_test(NAME cli.diagnose_outputs_shared_runs_and_bad_input COMMAND ${CMAKE_COMMAND}
   -DCMD=${CLI} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/diagnose_case -P ${CMAKE_CURRENT_SOURCE_DIR}/diagnose_cli_case.cmake)
 set_tests_properties(cli.diagnose_outputs_shared_runs_and_bad_input PROPERTIES LABELS regression TIMEOUT 1200)
-# The CLI bounds OpenMP's spin-wait (libgomp's default made runs 7-30x slower beside other busy
+# The CLI bounds OpenMP's spin-wait (libgomp's default made runs 7-32x slower beside other busy
 # processes, as in this suite's own parallel tiers) and leaves a user's setting alone.
 find_program(BASH bash REQUIRED)
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/omp_wait_case)

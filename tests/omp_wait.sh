@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # ctest `cli.openmp_waits_are_bounded_unless_the_user_sets_them`: the CLI runs itself once more
 # with GOMP_SPINCOUNT=1000 when neither OMP_WAIT_POLICY nor GOMP_SPINCOUNT is set (libgomp's
-# default spin made runs 7-30x slower beside other busy processes: docs/engine.md), runs its
+# default spin made runs 7-32x slower beside other busy processes: docs/engine.md), runs its
 # command once, and leaves a user's own setting alone. libgomp prints its settings each time it
 # loads (OMP_DISPLAY_ENV=verbose), so the number of prints counts the program images.
 # usage: tests/omp_wait.sh INTERLOCK_CLI

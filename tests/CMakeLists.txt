@@ -52,6 +52,11 @@ set_tests_properties(cli.contact_degenerate_vertices_message PROPERTIES LABELS u
 add_test(NAME cli.contact_unknown_backend COMMAND ${CMAKE_COMMAND}
   -DCMD=${CLI} -DARGS=contact\;${FIX}/cubes.json\;--backend\;gjk -DEXPECT=unknown\ --backend -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
 set_tests_properties(cli.contact_unknown_backend PROPERTIES LABELS unit)
+add_test(NAME cli.sweep_names_a_list_used_as_a_field_name_in_its_overrides COMMAND ${CMAKE_COMMAND}
+  -DCMD=${CLI} -DARGS=sweep\;${FIX}/sweep_list_as_field_name.yaml
+  -DEXPECT=sweep_list_as_field_name.yaml:.field.'variants.0.set.bed.grain.[?]':.a.field.name.must.be.plain.text
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+set_tests_properties(cli.sweep_names_a_list_used_as_a_field_name_in_its_overrides PROPERTIES LABELS unit)
 add_test(NAME cli.contact_matches_golden COMMAND ${CMAKE_COMMAND}
   -DCMD=${CLI} -DARGS=contact\;${FIX}/cubes.json -DGOLDEN=${CMAKE_CURRENT_SOURCE_DIR}/regression/golden/cubes_contact.json
   -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_json.cmake)
@@ -109,7 +114,8 @@ set_tests_properties(science.diagnose_names_hidden_effects_end_to_end PROPERTIES
 # Fuzz targets (tests/fuzz/): in this build, a replay program runs each target's kept corpus
 # (seeds from the shipped examples + every crasher found) as a regression test; with
 # -DINTERLOCK_FUZZ=ON (clang) the same targets link libFuzzer (tests/fuzz/run_fuzz.sh).
-set(INTERLOCK_FUZZ_TARGETS wheel_config bed_config sweep_config table_config calibrate_config soil measured_csv
+set(INTERLOCK_FUZZ_TARGETS wheel_config bed_config sweep_config table_config calibrate_config converge_config
+    verdict_config diagnose_plan soil measured_csv
     stl_mesh obj_shape xyz_shape stl_shape contact_json bed_file bed_payload checkpoint_payload)
 if(INTERLOCK_FUZZ)
   add_executable(interlock-fuzz fuzz/fuzz_targets.cpp)

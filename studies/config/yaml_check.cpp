@@ -118,4 +118,22 @@ void Reader::onlyKeys(const std::set<std::string>& allowed) const {
   }
 }
 
+void Reader::plainKeysThroughout(const std::string& key) const {
+  struct Walk {
+    const Reader& r;
+    void operator()(const YAML::Node& n, const std::string& where) const {
+      if (n.IsSequence()) {
+        for (std::size_t i = 0; i < n.size(); ++i) (*this)(n[i], where + "[" + std::to_string(i) + "]");
+      } else if (n.IsMap()) {
+        for (const auto& kv : n) {
+          if (!kv.first.IsScalar())
+            r.fail(where + ".?", "a field name must be plain text (not a list, a map or a '?' key)");
+          (*this)(kv.second, where + "." + kv.first.Scalar());
+        }
+      }
+    }
+  };
+  if (has(key)) Walk{*this}(node_[key], key);
+}
+
 }  // namespace interlock::yamlcheck

@@ -37,6 +37,10 @@ class Reader {
                               const std::string& unit) const;
   /// Rejects keys not in `allowed` (catches typos such as 'frction_angle_deg').
   void onlyKeys(const std::set<std::string>& allowed) const;
+  /// Every map key at any depth under `key` is plain text. Override maps (a sweep's variants, a
+  /// study's columns and candidates) are merged key by key onto a base config before their fields
+  /// are read, and a list or map used as a key would otherwise fail there, unnamed.
+  void plainKeysThroughout(const std::string& key) const;
   const std::string& file() const { return file_; }
   const YAML::Node& node() const { return node_; }
 

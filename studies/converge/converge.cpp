@@ -76,6 +76,7 @@ ConvergeConfig loadConvergeConfig(const std::string& path) {
   if (!r.has("factors")) r.fail("factors", "list the factors to vary, e.g. {bed_length: [1.5], time_step: [0.5]}");
   const YAML::Node& fs = r.node()["factors"];
   if (!fs.IsMap() || fs.size() == 0) r.fail("factors", "expected a map of factor: [levels], e.g. {grain_size: [0.67]}");
+  r.plainKeysThroughout("factors");
   const Reader fr = r.child("factors");
   for (const auto& kv : fs) {
     const std::string key = kv.first.as<std::string>();

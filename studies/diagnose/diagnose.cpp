@@ -18,6 +18,12 @@ using yamlcheck::Reader;
 using yamlcheck::relativeTo;
 
 namespace {
+DiagnoseCandidate candidate(std::string name, std::vector<YAML::Node> levels, int parameters) {
+  DiagnoseCandidate c;
+  c.name = std::move(name), c.levels = std::move(levels), c.parameters = parameters;
+  return c;
+}
+
 /// The grain_contact parameter every level of `d` sets alone, with its values and the baseline's
 /// (rolling_friction, cohesion_Jm3, friction): then the magnitude can be fitted continuously.
 void inferMagnitudes(DiagnoseCandidate& d, const WheelRunConfig& b) {
@@ -58,7 +64,7 @@ std::vector<DiagnoseCandidate> defaultCandidates(const WheelRunConfig& b) {
     YAML::Node s;
     s["bed"]["grain"]["shape"] = "polyhedron";
     s["rig"]["dt_scale"] = num(0.5 * b.rig.dt_scale);
-    out.push_back({"polyhedral-grains", {s}, 0});
+    out.push_back(candidate("polyhedral-grains", {s}, 0));
   }
   if (spec && b.bed_spec.grain.size.kind == "mono") {
     // d_max / d_min = 2 about the same median: Johnson et al.'s "broader size distribution".
@@ -71,10 +77,10 @@ std::vector<DiagnoseCandidate> defaultCandidates(const WheelRunConfig& b) {
     const double d_max = wide.classDiameters().back();
     const int layers = std::max(1, std::min(b.bed_spec.layers, static_cast<int>(std::floor(b.bed_spec.depth_m / (2 * d_max)))));
     if (layers != b.bed_spec.layers) s["bed"]["bed"]["layers"] = layers;
-    out.push_back({"size-distribution", {s}, 0});
+    out.push_back(candidate("size-distribution", {s}, 0));
   }
   {
-    DiagnoseCandidate c{"rolling-resistance", {}, 1};
+    DiagnoseCandidate c = candidate("rolling-resistance", {}, 1);
     const double mr = std::isfinite(b.rig.grain_contact.rolling_friction) ? b.rig.grain_contact.rolling_friction
                                                                           : b.bed_spec.material.rolling_friction;
     for (double v : mr < 0.05 ? std::vector<double>{0.1, 0.3} : std::vector<double>{std::min(1.0, 2 * mr), std::min(1.0, 4 * mr)}) {
@@ -91,7 +97,7 @@ std::vector<DiagnoseCandidate> defaultCandidates(const WheelRunConfig& b) {
     // whatever the grain size and stiffness.
     const double nu = b.bed_spec.material.nu;
     const double E = b.bed_spec.material.E_Pa > 0 ? b.bed_spec.material.E_Pa : 2 * b.bed_spec.shear_modulus_Pa * (1 + nu);
-    DiagnoseCandidate c{"cohesion", {}, 1};
+    DiagnoseCandidate c = candidate("cohesion", {}, 1);
     for (double f : {0.004, 0.016}) {
       YAML::Node s;
       s["grain_contact"]["cohesion_Jm3"] = num(f * E);
@@ -101,7 +107,7 @@ std::vector<DiagnoseCandidate> defaultCandidates(const WheelRunConfig& b) {
   }
   {
     const double mu = runFriction(b);
-    DiagnoseCandidate c{"refit", {}, 1};
+    DiagnoseCandidate c = candidate("refit", {}, 1);
     for (double f : {0.6, 1.4}) {
       YAML::Node s;
       s["grain_contact"]["friction"] = num(std::min(1.5, f * mu));
@@ -150,6 +156,8 @@ DiagnoseConfig loadDiagnoseConfig(const std::string& measured, const std::string
       if (!cs[k].IsMap()) r.fail(where, "expected {name: NAME, levels: [{...}, ...]} or {name: NAME, set: {...}}");
       const Reader v(r.file(), cs[k], where + ".");
       v.onlyKeys({"name", "levels", "set", "parameters"});
+      v.plainKeysThroughout("set");
+      v.plainKeysThroughout("levels");
       DiagnoseCandidate d;
       d.name = v.text("name");
       if (d.name.empty() || d.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-") != std::string::npos ||

@@ -275,6 +275,7 @@ SweepPlan loadSweepConfig(const std::string& path) {
       const Reader v(r.file(), vs[k], "variants." + std::to_string(k) + ".");
       if (!vs[k].IsMap()) r.fail("variants." + std::to_string(k), "expected {name: NAME, set: {...}}");
       v.onlyKeys({"name", "set"});
+      v.plainKeysThroughout("set");
       Spec s{v.text("name"), v.has("set") ? vs[k]["set"] : YAML::Node(YAML::NodeType::Map)};
       if (s.name.empty() || s.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._+-") !=
                                 std::string::npos || s.name == "beds" || s.name[0] == '.')

@@ -60,7 +60,11 @@ TableConfig loadTableConfig(const std::string& path) {
   } else if (c.source == "dem") {
     if (!r.has("dem_results") || !r.node()["dem_results"].IsSequence())
       r.fail("dem_results", "give a list of DEM run summary files (JSON with slip, dp_N, sinkage_m, torque_Nm)");
-    for (const auto& n : r.node()["dem_results"]) c.dem_results.push_back(relativeTo(path, n.as<std::string>()));
+    const YAML::Node& ds = r.node()["dem_results"];
+    for (std::size_t k = 0; k < ds.size(); ++k) {
+      if (!ds[k].IsScalar()) r.fail("dem_results[" + std::to_string(k) + "]", "expected a file name (a run's summary.json)");
+      c.dem_results.push_back(relativeTo(path, ds[k].Scalar()));
+    }
   } else {
     r.fail("source", "'" + c.source + "' is not a source; use 'wong-reece' or 'dem'");
   }

@@ -57,6 +57,7 @@ VerdictConfig loadVerdictConfig(const std::string& path) {
     if (!cs[k].IsMap()) r.fail(key, "expected {name: NAME, set: {...}, realisations: N}");
     const Reader v(r.file(), cs[k], key + ".");
     v.onlyKeys({"name", "set", "realisations", "lanes", "slips"});
+    v.plainKeysThroughout("set");
     VerdictColumn col;
     col.name = v.text("name");
     if (!validName(col.name))

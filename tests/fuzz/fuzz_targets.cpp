@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -29,9 +30,12 @@
 #include "studies/config/bed_config.hpp"
 #include "studies/config/soil_file.hpp"
 #include "studies/config/wheel_config.hpp"
+#include "studies/converge/converge.hpp"
+#include "studies/diagnose/diagnose.hpp"
 #include "studies/io/measured.hpp"
 #include "studies/sweep/sweep.hpp"
 #include "studies/table/table.hpp"
+#include "studies/verdict/verdict.hpp"
 #include "wheel/rig.hpp"
 
 namespace {
@@ -51,6 +55,16 @@ const std::map<std::string, Target>& targets() {
       {"table_config", {"table.yaml", [](const std::string& p, const std::string&) { studies::loadTableConfig(p); }}},
       {"calibrate_config",
        {"calibrate.yaml", [](const std::string& p, const std::string&) { studies::loadCalibrationConfig(p); }}},
+      // The study plans: their override maps are merged onto base.yaml before their fields are read.
+      {"converge_config",
+       {"converge.yaml", [](const std::string& p, const std::string&) { studies::loadConvergeConfig(p); }}},
+      {"verdict_config", {"verdict.yaml", [](const std::string& p, const std::string&) { studies::loadVerdictConfig(p); }}},
+      {"diagnose_plan",
+       {"diagnose.yaml",
+        [](const std::string& p, const std::string&) {
+          const std::string d = p.substr(0, p.rfind('/'));
+          studies::loadDiagnoseConfig(d + "/base_measured.csv", d + "/base.yaml", p);
+        }}},
       {"soil", {"soil.yaml", [](const std::string& p, const std::string&) { terra::loadSoil(p); }}},
       {"measured_csv", {"measured.csv", [](const std::string& p, const std::string&) { studies::readMeasured(p); }}},
       {"stl_mesh", {"wheel.stl", [](const std::string& p, const std::string&) { readStlMesh(p); }}},
@@ -109,6 +123,13 @@ std::string workDir() {
     copy("studies/configs/wheel_tiny.yaml", "base.yaml");
     copy("wheel/soils/mms_default.yaml", "base_soil.yaml");
     copy("tests/fuzz/corpus/measured_csv/synth_rolling.csv", "base_measured.csv");
+    // Removed at a normal exit; a finding aborts and leaves it, with the input, to look at.
+    static std::string to_remove;
+    to_remove = dir;
+    std::atexit([] {
+      std::error_code ec;
+      std::filesystem::remove_all(to_remove, ec);
+    });
     return dir;
   }();
   return d;

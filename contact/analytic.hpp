@@ -18,6 +18,21 @@ inline bool sphereSphere(double ra, const Vec3& ca, double rb, const Vec3& cb, C
   c.point_m = ca + c.normal * (ra - 0.5 * c.depth_m);
   return true;
 }
+/// Tri-sphere A (sub-spheres of radius ra at world centres xa[0..2]) against tri-sphere B (rb,
+/// xb[0..2]): the nine sub-sphere pairs, each computed as sphere B_j against sphere A_i and then
+/// flipped (the compound forwarding's arithmetic and order), pushed with sub_a = i, sub_b = j.
+/// The centres are the caller's: the pair table places them per pair, the world's pair loop
+/// once per grain and step, with the same expression, so both give the same bits.
+inline void trisphereTrisphere(double ra, const Vec3* xa, double rb, const Vec3* xb, Manifold& out) {
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      Contact c;
+      if (!sphereSphere(rb, xb[j], ra, xa[i], c)) continue;
+      c.normal = -c.normal;
+      c.sub_a = i, c.sub_b = j, c.feature_b = 0;
+      out.push(c);
+    }
+}
 inline bool spherePlane(double r, const Vec3& c_W, const Pose& X_WP, Contact& c) {
   const Vec3 n = X_WP.orientation * Vec3::UnitZ();  // outward wall normal
   const double h = n.dot(c_W - X_WP.position_m);    // height of the centre above the wall

@@ -198,14 +198,7 @@ Status trisphereTrisphere(const ShapeRef& a, const Pose& Xa, const ShapeRef& b, 
   const double ra = TA.subRadius(), rb = TB.subRadius();
   Vec3 xa[3], xb[3];
   for (int i = 0; i < 3; ++i) xa[i] = Xa.toWorld(TA.subCentre(i)), xb[i] = Xb.toWorld(TB.subCentre(i));
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) {
-      Contact c;
-      if (!analytic::sphereSphere(rb, xb[j], ra, xa[i], c)) continue;
-      c.normal = -c.normal;
-      c.sub_a = i, c.sub_b = j, c.feature_b = 0;
-      out.push(c);
-    }
+  analytic::trisphereTrisphere(ra, xa, rb, xb, out);
   return Status::Ok;
 }
 

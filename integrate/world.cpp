@@ -51,7 +51,7 @@ struct alignas(64) Hot {
   double hertz_r, bound_r;
   int material;
   ShapeKind kind;
-  double sphere_r;  // radius when kind == Sphere
+  double sphere_r;  // radius when kind == Sphere; the sub-spheres' radius when kind == TriSphere
 };
 
 Pose poseOf(const ParticleState& s, int i) {
@@ -91,6 +91,10 @@ struct World::Impl {
   std::vector<double> wall_worst;
   std::vector<int> wall_worst_id;  ///< the wall of wall_worst (for the guard's message)
   std::vector<Hot> hot;
+  // A tri-sphere's three sub-sphere centres in world [m] (3 per particle; empty in worlds without
+  // tri-spheres), placed once per force evaluation with the pair table's own expression
+  // (Pose::toWorld of the body-frame centre): a tri-sphere pair used to place all six per pair.
+  std::vector<Vec3> sub_x;
   std::vector<int> wall_used;  // occupied wall slots per particle after the last force evaluation
   int nmat = 0;
   std::vector<std::pair<Vec3, Vec3>> mesh_aabb;  // mesh frame
@@ -384,6 +388,12 @@ void World::fillHot(int i) {
   h.material = s_.material[i];
   h.kind = refs_[s_.shape[i]].kind;
   h.sphere_r = h.kind == ShapeKind::Sphere ? refs_[s_.shape[i]].as<Sphere>().radius_m : 0.0;
+  if (h.kind == ShapeKind::TriSphere) {
+    const TriSphere& T = refs_[s_.shape[i]].as<TriSphere>();
+    h.sphere_r = T.subRadius();
+    const Pose X = poseOf(s_, i);
+    for (int k = 0; k < 3; ++k) impl_->sub_x[3 * static_cast<size_t>(i) + k] = X.toWorld(T.subCentre(k));
+  }
 }
 
 void World::computeForces() {
@@ -391,6 +401,9 @@ void World::computeForces() {
   const int n = static_cast<int>(s_.size());
   const double dt = dt_;
   I.hot.resize(n);
+  bool any_tri = false;
+  for (const auto& r : refs_) any_tri = any_tri || r.kind == ShapeKind::TriSphere;
+  I.sub_x.resize(any_tri ? 3 * static_cast<size_t>(n) : 0);
 #pragma omp parallel for schedule(static) num_threads(cfg_.threads)
   for (int i = 0; i < n; ++i) fillHot(i);
   auto kin = [&](int i) {
@@ -434,6 +447,19 @@ void World::computeForces() {
       c.sub_a = c.sub_b = c.feature_b = 0;
       if (analytic::sphereSphere(hi.sphere_r, hi.x, hj.sphere_r, hj.x, c)) m.push(c);
       if (!hi.x.allFinite() || !hj.x.allFinite()) st = Status::NotFinite;
+    } else if (hi.kind == ShapeKind::TriSphere && hj.kind == ShapeKind::TriSphere && cfg_.narrowphase.analytic) {
+      // Tri-sphere pairs (most of a tri-sphere bed): the table's cell (contact/dispatch.cpp,
+      // trisphereTrisphere) with the centres placed once per grain, and without the dispatch and
+      // the two poses: the same reach test, the same nine sub-pairs, the same bits. Non-finite
+      // centres mean a non-finite position or orientation, which the table reports as such.
+      const Vec3* xa = &I.sub_x[3 * static_cast<size_t>(p.i)];
+      const Vec3* xb = &I.sub_x[3 * static_cast<size_t>(p.j)];
+      const double reach = hi.bound_r + hj.bound_r;
+      if (!(xa[0].allFinite() && xa[1].allFinite() && xa[2].allFinite() && xb[0].allFinite() && xb[1].allFinite() &&
+            xb[2].allFinite() && hi.x.allFinite() && hj.x.allFinite()))
+        st = Status::NotFinite;
+      else if ((hj.x - hi.x).squaredNorm() <= reach * reach * (1 + 1e-9))
+        analytic::trisphereTrisphere(hi.sphere_r, xa, hj.sphere_r, xb, m);
     } else if (poly_poly && (I.apart[k] > I.travel[p.i] + I.travel[p.j] ||
                              (hi.x - hj.x).squaredNorm() > (hi.bound_r + hj.bound_r) * (hi.bound_r + hj.bound_r) * (1 + 1e-9))) {
       // Still apart along the warm direction (the gap found then exceeds both grains' travel

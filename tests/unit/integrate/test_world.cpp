@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -221,6 +222,87 @@ TEST(WorldBookkeeping, EndedContactLeavesNoTangentialHistory) {
   const double Fz = std::abs(w.planeLoad(0).force.z());
   EXPECT_GT(Fz, 0.0);
   EXPECT_LT(std::abs(w.planeLoad(0).force.x()), 1e-12 * Fz);
+}
+
+// Tri-sphere pairs are computed in the pair loop itself, from sub-sphere centres placed once per
+// grain and step, not through the pair table. Tri-spheres of two sizes raining into a box: at every
+// 50th step the pairs the world holds in contact are those the pair table (collide) finds over all
+// pairs at the same poses; a grain moved from outside between steps (state() is writable) is seen
+// at its new pose; and a non-finite orientation stops the run as the table's NotFinite does.
+TEST(World, TriSpherePairsInContactAreThoseThePairTableFinds) {
+  WorldConfig cfg;
+  cfg.skin_fraction = 0.1;
+  World w(cfg);
+  const int m = w.addMaterial(elastic(1e7));
+  const int small = w.addShape(TriSphere::fromCircumscribedRadius(0.004));
+  const int large = w.addShape(TriSphere::fromCircumscribedRadius(0.006));
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  const double side = 0.06;
+  for (int k = 0; k < 120; ++k) {  // a jittered 4 x 4 lattice, 15 mm apart, in random orientations
+    Pose X;
+    X.position_m = Vec3(0.0075 + 0.015 * (k % 4), 0.0075 + 0.015 * (k / 4 % 4), 0.01 + 0.015 * (k / 16)) +
+                   Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5) * 5e-4;
+    X.orientation = Quat(Eigen::AngleAxisd(6 * u(rng), Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5).normalized()));
+    w.addParticle(u(rng) < 0.5 ? small : large, m, X, Vec3(0.3 * (u(rng) - 0.5), 0.3 * (u(rng) - 0.5), -0.5));
+  }
+  auto plane = [&](const char* name, const Vec3& p, const Vec3& up) {
+    PlaneWall pw;
+    pw.name = name, pw.material = m;
+    pw.X.position_m = p;
+    pw.X.orientation = Quat::FromTwoVectors(Vec3::UnitZ(), up);
+    w.addPlane(pw);
+  };
+  plane("floor", Vec3::Zero(), Vec3::UnitZ());
+  plane("x0", Vec3::Zero(), Vec3::UnitX());
+  plane("x1", Vec3(side, 0, 0), -Vec3::UnitX());
+  plane("y0", Vec3::Zero(), Vec3::UnitY());
+  plane("y1", Vec3(0, side, 0), -Vec3::UnitY());
+  const int n = static_cast<int>(w.state().size());
+  auto tableCounts = [&] {
+    std::vector<int> c(n, 0);
+    const auto& s = w.state();
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) {
+        Pose Xi, Xj;
+        Xi.position_m = s.x[i], Xi.orientation = s.q[i];
+        Xj.position_m = s.x[j], Xj.orientation = s.q[j];
+        Manifold mf;
+        EXPECT_EQ(collide(w.shape(s.shape[i]).ref(), Xi, w.shape(s.shape[j]).ref(), Xj, cfg.narrowphase, mf), Status::Ok);
+        if (mf.n > 0) ++c[i], ++c[j];
+      }
+    return c;
+  };
+  long checked = 0;
+  int top = 0, top_sub = 0, moved = -1;
+  for (int step = 0; step < 12000; ++step) {
+    if (step == 11000) {
+      // A grain moved and turned from outside onto the pile's highest sub-sphere, overlapping it
+      // by 0.1 mm straight above (its own other two sub-spheres point up, away): the loop must
+      // place the centres from the new pose.
+      auto& s = w.state();
+      auto sub = [&](int k, int c) { return Vec3(s.x[k] + s.q[k] * std::get<TriSphere>(w.shape(s.shape[k]).v).subCentre(c)); };
+      for (int k = 0; k < n; ++k)
+        for (int c = 0; c < 3; ++c)
+          if (sub(k, c).z() > sub(top, top_sub).z()) top = k, top_sub = c;
+      moved = (top + 1) % n;
+      const auto& Tm = std::get<TriSphere>(w.shape(s.shape[moved]).v);
+      const auto& Tt = std::get<TriSphere>(w.shape(s.shape[top]).v);
+      s.q[moved] = Quat::FromTwoVectors(Tm.subCentre(0), -Vec3::UnitZ());
+      s.x[moved] = sub(top, top_sub) + Vec3::UnitZ() * (Tm.subRadius() + Tt.subRadius() - 1e-4) - s.q[moved] * Tm.subCentre(0);
+      s.v[moved].setZero(), s.L[moved].setZero();
+    }
+    w.step();
+    if (step % 50 && step != 11000) continue;
+    const auto counts = w.contactCounts();
+    const auto brute = tableCounts();
+    for (int i = 0; i < n; ++i) ASSERT_EQ(counts[i], brute[i]) << "step " << step << " particle " << i;
+    for (int c : brute) checked += c;
+    if (step == 11000) EXPECT_GT(counts[moved], 0) << "the moved grain must be seen at its new pose";
+  }
+  EXPECT_GT(checked, 1000) << "the grains must actually pile up for this to test anything";
+  w.state().q[3].w() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(w.step(), InstabilityError);
 }
 
 // Polyhedron pairs found apart along their warm direction are skipped while both grains' travel

@@ -6,7 +6,7 @@ base: wheel_ding_grousered_polyhedron.yaml
 measured: ../data/ding2011_grousered.csv
 fit_slips: [0, 0.1, 0.2]
 packings: [0.62]
-frictions: [0.3, 0.55, 0.8]
+frictions: [0.1, 0.2, 0.3, 0.55, 0.8]
 predict: true
 include_unsteady: true   # the quick drive leaves some low-slip cases unsteady; scored anyway
 output: {dir: ../../out/calibrate-ding-grousered-polyhedron}

@@ -21,6 +21,22 @@ laws::Material elastic(double E_Pa) {
   return m;
 }
 
+// A floor and four side walls of a side x side box with its corner at the origin.
+void addOpenBox(World& w, int material, double side) {
+  auto plane = [&](const char* name, const Vec3& p, const Vec3& up) {
+    PlaneWall pw;
+    pw.name = name, pw.material = material;
+    pw.X.position_m = p;
+    pw.X.orientation = Quat::FromTwoVectors(Vec3::UnitZ(), up);  // solid is z <= 0 in the wall frame: up points into the box
+    w.addPlane(pw);
+  };
+  plane("floor", Vec3::Zero(), Vec3::UnitZ());
+  plane("x0", Vec3::Zero(), Vec3::UnitX());
+  plane("x1", Vec3(side, 0, 0), -Vec3::UnitX());
+  plane("y0", Vec3::Zero(), Vec3::UnitY());
+  plane("y1", Vec3(0, side, 0), -Vec3::UnitY());
+}
+
 // Relative energy error after each of `bounces` elastic bounces of a sphere (radius 10 mm) dropped
 // from 2 mm onto a plane, stepping at dt = contact time / steps_per_contact. Between contacts the
 // force is constant, which velocity Verlet integrates exactly: the error comes from the contacts.
@@ -157,18 +173,7 @@ TEST(WorldBookkeeping, VerletListFindsEveryContactABruteForceSearchFinds) {
                    Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5) * 5e-4;
     w.addParticle(u(rng) < 0.5 ? small : large, m, X, Vec3(0.3 * (u(rng) - 0.5), 0.3 * (u(rng) - 0.5), -0.5));
   }
-  auto plane = [&](const char* name, const Vec3& p, const Vec3& up) {
-    PlaneWall pw;
-    pw.name = name, pw.material = m;
-    pw.X.position_m = p;
-    pw.X.orientation = Quat::FromTwoVectors(Vec3::UnitZ(), up);  // solid is z <= 0 in the wall frame: up points into the box
-    w.addPlane(pw);
-  };
-  plane("floor", Vec3::Zero(), Vec3::UnitZ());
-  plane("x0", Vec3::Zero(), Vec3::UnitX());
-  plane("x1", Vec3(side, 0, 0), -Vec3::UnitX());
-  plane("y0", Vec3::Zero(), Vec3::UnitY());
-  plane("y1", Vec3(0, side, 0), -Vec3::UnitY());
+  addOpenBox(w, m, side);
   const int n = static_cast<int>(w.state().size());
   long checked = 0;
   for (int step = 0; step < 20000; ++step) {
@@ -246,18 +251,7 @@ TEST(World, TriSpherePairsInContactAreThoseThePairTableFinds) {
     X.orientation = Quat(Eigen::AngleAxisd(6 * u(rng), Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5).normalized()));
     w.addParticle(u(rng) < 0.5 ? small : large, m, X, Vec3(0.3 * (u(rng) - 0.5), 0.3 * (u(rng) - 0.5), -0.5));
   }
-  auto plane = [&](const char* name, const Vec3& p, const Vec3& up) {
-    PlaneWall pw;
-    pw.name = name, pw.material = m;
-    pw.X.position_m = p;
-    pw.X.orientation = Quat::FromTwoVectors(Vec3::UnitZ(), up);
-    w.addPlane(pw);
-  };
-  plane("floor", Vec3::Zero(), Vec3::UnitZ());
-  plane("x0", Vec3::Zero(), Vec3::UnitX());
-  plane("x1", Vec3(side, 0, 0), -Vec3::UnitX());
-  plane("y0", Vec3::Zero(), Vec3::UnitY());
-  plane("y1", Vec3(0, side, 0), -Vec3::UnitY());
+  addOpenBox(w, m, side);
   const int n = static_cast<int>(w.state().size());
   auto tableCounts = [&] {
     std::vector<int> c(n, 0);

@@ -387,8 +387,10 @@ void World::fillHot(int i) {
   h.bound_r = s_.bound_r[i];
   h.material = s_.material[i];
   h.kind = refs_[s_.shape[i]].kind;
-  h.sphere_r = h.kind == ShapeKind::Sphere ? refs_[s_.shape[i]].as<Sphere>().radius_m : 0.0;
-  if (h.kind == ShapeKind::TriSphere) {
+  h.sphere_r = 0.0;
+  if (h.kind == ShapeKind::Sphere) {
+    h.sphere_r = refs_[s_.shape[i]].as<Sphere>().radius_m;
+  } else if (h.kind == ShapeKind::TriSphere) {
     const TriSphere& T = refs_[s_.shape[i]].as<TriSphere>();
     h.sphere_r = T.subRadius();
     const Pose X = poseOf(s_, i);
@@ -450,13 +452,14 @@ void World::computeForces() {
     } else if (hi.kind == ShapeKind::TriSphere && hj.kind == ShapeKind::TriSphere && cfg_.narrowphase.analytic) {
       // Tri-sphere pairs (most of a tri-sphere bed): the table's cell (contact/dispatch.cpp,
       // trisphereTrisphere) with the centres placed once per grain, and without the dispatch and
-      // the two poses: the same reach test, the same nine sub-pairs, the same bits. Non-finite
-      // centres mean a non-finite position or orientation, which the table reports as such.
+      // the two poses: the same reach test, the same nine sub-pairs, the same bits. A non-finite
+      // position or orientation makes the centres non-finite (x + q c with c != 0), which the
+      // table reports as such.
       const Vec3* xa = &I.sub_x[3 * static_cast<size_t>(p.i)];
       const Vec3* xb = &I.sub_x[3 * static_cast<size_t>(p.j)];
       const double reach = hi.bound_r + hj.bound_r;
       if (!(xa[0].allFinite() && xa[1].allFinite() && xa[2].allFinite() && xb[0].allFinite() && xb[1].allFinite() &&
-            xb[2].allFinite() && hi.x.allFinite() && hj.x.allFinite()))
+            xb[2].allFinite()))
         st = Status::NotFinite;
       else if ((hj.x - hi.x).squaredNorm() <= reach * reach * (1 + 1e-9))
         analytic::trisphereTrisphere(hi.sphere_r, xa, hj.sphere_r, xb, m);

@@ -70,7 +70,6 @@ std::unique_ptr<World> makeSettleBox(const SettleBoxParams& p) {
 std::unique_ptr<World> makeRigidSlab(double L, double W, double T, double mu, double dt) {
   WorldConfig wc;
   wc.dt = dt;
-  wc.wall_slots_per_sub = 8;  // room for several wheel triangles of different normals at once
   auto w = std::make_unique<World>(wc);
   const int slab = w->addMaterial(laws::Material{"slab", 1e8, 0.3, 1e4, 0.5, mu, 0, 0.3, 0});
   const int shape = w->addShape(ConvexPolyhedron::box(Vec3(L, W, T)));

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <sstream>
@@ -27,9 +28,17 @@ struct HistSlot {
   interaction::History hist;  // the composed interaction's, opaque here
 };
 
+// One grain's contact with one wall surface, carried while it persists. Stored sparsely: only
+// grains that touch a wall hold any (a dense table of a few slots per grain was ~0.5 kB per
+// sphere and ~3 kB per tri-sphere in the wheel scene, nearly all of it empty).
 struct WallSlot {
-  int wall = -1;  // plane w: w; mesh w: kMeshBase + w; -1 empty
-  int sub_a = 0;
+  int wall = -1;   // plane w: w; mesh w: kMeshBase + w
+  int owner = -1;  // the grain
+  // The slot's number within its grain: slots are matched and summed in this order, and a new
+  // contact takes the lowest free number, which is the order the dense table (first empty slot)
+  // had, so the sparse store reproduces its results bit for bit.
+  std::uint16_t idx = 0;
+  unsigned char sub_a = 0;  // the grain's sub-body (tri-sphere: 0..2)
   bool touched = false;
   Vec3 normal = Vec3::Zero();
   Vec3 F = Vec3::Zero();      // force on the particle this step
@@ -85,8 +94,14 @@ struct World::Impl {
   size_t tracked_n = static_cast<size_t>(-1);  // the grain count track_travel was decided for
   std::vector<int> adj_off, adj;  // per particle: its pairs, 2 * pair + (0: as i, 1: as j), in pair order
   double skin = 0;
-  std::vector<int> wall_off;
-  std::vector<WallSlot> wall;
+  // Wall contacts, per chunk of kWallChunk consecutive grains: the chunk's grains' slots in grain
+  // order, each grain's in slot-number order. A chunk is one unit of the per-particle loop, so a
+  // thread rebuilds its chunks' lists alone (into wall_next, then swapped): no shared growth, and
+  // the lists' order, hence every sum over them, is independent of the thread count.
+  static constexpr int kWallChunk = 512;
+  std::vector<std::vector<WallSlot>> wall_chunk, wall_next;
+  std::vector<int> wall_first;  // per grain: its first slot in its chunk's list
+  std::vector<int> wall_count;  // per grain: its slots (0: it touches no wall)
   std::vector<laws::PairParams> pp;  // material pair table
   std::vector<double> wall_worst;
   std::vector<int> wall_worst_id;  ///< the wall of wall_worst (for the guard's message)
@@ -95,14 +110,31 @@ struct World::Impl {
   // tri-spheres), placed once per force evaluation with the pair table's own expression
   // (Pose::toWorld of the body-frame centre): a tri-sphere pair used to place all six per pair.
   std::vector<Vec3> sub_x;
-  std::vector<int> wall_used;  // occupied wall slots per particle after the last force evaluation
   int nmat = 0;
   std::vector<std::pair<Vec3, Vec3>> mesh_aabb;  // mesh frame
   const laws::PairParams& params(int a, int b) const { return pp[a * nmat + b]; }
-  void countWallSlots(int n) {
-    wall_used.assign(n, 0);
-    for (int i = 0; i < n; ++i)
-      for (int e = wall_off[i]; e < wall_off[i + 1]; ++e) wall_used[i] += wall[e].wall >= 0;
+  // Room for n grains; the slots of grains already there stay where they are (a grain's chunk is
+  // i / kWallChunk whatever n is).
+  void resizeWalls(int n) {
+    const size_t chunks = (static_cast<size_t>(n) + kWallChunk - 1) / kWallChunk;
+    wall_chunk.resize(chunks), wall_next.resize(chunks);
+    wall_first.resize(n, 0), wall_count.resize(n, 0);
+  }
+  // Every wall slot, in grain order and each grain's in slot order.
+  template <class F>
+  void forEachWallSlot(F&& f) const {
+    for (const auto& c : wall_chunk)
+      for (const auto& e : c) f(e);
+  }
+  // Places loaded slots (grain order, then slot order: checked by the loader) into their chunks.
+  void placeWalls(int n, const std::vector<WallSlot>& slots) {
+    wall_chunk.clear(), wall_next.clear(), wall_first.clear(), wall_count.clear();
+    resizeWalls(n);
+    for (const auto& e : slots) {
+      auto& c = wall_chunk[e.owner / kWallChunk];
+      if (wall_count[e.owner]++ == 0) wall_first[e.owner] = static_cast<int>(c.size());
+      c.push_back(e);
+    }
   }
   void buildAdjacency(int n) {
     adj_off.assign(n + 1, 0);
@@ -239,20 +271,12 @@ void World::prepareTables() {
     for (const auto& v : m.mesh->vertices()) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
     I.mesh_aabb.emplace_back(lo, hi);
   }
-  // Wall contact slots: wall_slots_per_sub surfaces per sub-body at once.
-  I.wall_off.assign(s_.size() + 1, 0);
-  for (size_t i = 0; i < s_.size(); ++i)
-    I.wall_off[i + 1] = I.wall_off[i] + cfg_.wall_slots_per_sub * maxSub(refs_[s_.shape[i]].kind);
+  I.resizeWalls(static_cast<int>(s_.size()));
 }
 
 void World::ensureReady() {
   if (ready_) return;
-  Impl& I = *impl_;
   prepareTables();
-  std::vector<WallSlot> old = std::move(I.wall);
-  I.wall.assign(I.wall_off.back(), {});
-  for (size_t k = 0; k < std::min(old.size(), I.wall.size()); ++k) I.wall[k] = old[k];
-  I.countWallSlots(static_cast<int>(s_.size()));
   if (dt_ <= 0) dt_ = suggestTimeStep();
   ready_ = true;
   rebuildNeighbours();
@@ -527,8 +551,15 @@ void World::computeForces() {
   const bool walls = !planes_.empty() || !meshes_.empty();
   double mesh_s = 0;
   long mesh_q = 0;
-#pragma omp parallel for schedule(dynamic, 512) num_threads(cfg_.threads) reduction(+ : mesh_s, mesh_q)
-  for (int i = 0; i < n; ++i) {
+  const int nchunk = static_cast<int>(I.wall_chunk.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(cfg_.threads) reduction(+ : mesh_s, mesh_q)
+  for (int chunk = 0; chunk < nchunk; ++chunk) {
+  // This chunk's wall slots: read from the last step's list, written to the next one.
+  const std::vector<WallSlot>& prev = I.wall_chunk[chunk];
+  std::vector<WallSlot>& out = I.wall_next[chunk];
+  out.clear();
+  const int i_end = std::min(n, (chunk + 1) * Impl::kWallChunk);
+  for (int i = chunk * Impl::kWallChunk; i < i_end; ++i) {
     Vec3 fi = s_.mass[i] * cfg_.gravity, ti = Vec3::Zero();
     for (int a = I.adj_off[i]; a < I.adj_off[i + 1]; ++a) {
       const int k = I.adj[a] >> 1;
@@ -546,15 +577,16 @@ void World::computeForces() {
     s_.tau[i] = ti;
     I.wall_worst[i] = 0;
     if (walls) {
-      // Most grains touch no wall: their slots (a few cache lines each) are read only when one was
-      // occupied after the last step or a contact is found now.
-      WallSlot* ws = I.wall.data() + I.wall_off[i];
-      const int cap = I.wall_off[i + 1] - I.wall_off[i];
-      const bool had = I.wall_used[i] > 0;
-      bool found = false;
-      if (had)
-        for (int e = 0; e < cap; ++e)
-          if (ws[e].wall >= 0) ws[e].touched = false;
+      // The grain's slots from the last step, untouched so far, become the tail of `out`
+      // (out[base, end)); contacts found now update them or are inserted in slot-number order,
+      // and those not found again are dropped at the end. Most grains touch no wall and copy
+      // nothing.
+      const int base = static_cast<int>(out.size());
+      if (I.wall_count[i] > 0) {
+        const auto first = prev.begin() + I.wall_first[i];
+        out.insert(out.end(), first, first + I.wall_count[i]);
+        for (int e = base; e < static_cast<int>(out.size()); ++e) out[e].touched = false;
+      }
       const interaction::Body A = kin(i);
       const ShapeRef& ref = refs_[s_.shape[i]];
       const Pose Xi = poseOf(s_, i);
@@ -563,25 +595,37 @@ void World::computeForces() {
       int worst_id = -1;
       auto apply = [&](int wall, const Contact& c, const interaction::Body& W, int mat) {
         // Match the surface contact of the previous step: same wall and sub-body, normal within
-        // 30 degrees (a grain sliding across mesh triangles keeps its tangential history).
-        found = true;
-        WallSlot* s = nullptr;
+        // 30 degrees (a grain sliding across mesh triangles keeps its tangential history); the
+        // first of equally good matches in slot order (a face on a plane: several contacts, one
+        // normal).
+        const int end = static_cast<int>(out.size());
+        int s = -1;
         double best = std::cos(M_PI / 6);
-        for (int e = 0; e < cap; ++e)
-          if (ws[e].wall == wall && ws[e].sub_a == c.sub_a && !ws[e].touched && ws[e].normal.dot(c.normal) > best)
-            best = ws[e].normal.dot(c.normal), s = &ws[e];
-        for (int e = 0; e < cap && !s; ++e)
-          if (ws[e].wall < 0) s = &ws[e], *s = WallSlot{}, s->wall = wall, s->sub_a = c.sub_a;
-        if (!s) {
-          worst = kInf, worst_id = wall;  // more simultaneous wall contacts than slots: reported by the guard
-          return;
+        for (int e = base; e < end; ++e)
+          if (out[e].wall == wall && out[e].sub_a == c.sub_a && !out[e].touched && out[e].normal.dot(c.normal) > best)
+            best = out[e].normal.dot(c.normal), s = e;
+        if (s < 0) {
+          // A new contact: the lowest slot number not held (numbers are sorted and distinct, so
+          // the first gap), inserted in its place.
+          int e = base;
+          while (e < end && out[e].idx == e - base) ++e;
+          if (e - base > std::numeric_limits<std::uint16_t>::max()) {
+            worst = kInf, worst_id = wall;  // 65,536 contacts of one grain: reported by the guard
+            return;
+          }
+          WallSlot fresh;
+          fresh.wall = wall, fresh.owner = i, fresh.idx = static_cast<std::uint16_t>(e - base);
+          fresh.sub_a = static_cast<unsigned char>(c.sub_a);
+          out.insert(out.begin() + e, fresh);
+          s = e;
         }
-        s->touched = true;
-        s->normal = c.normal;
+        WallSlot& S = out[s];
+        S.touched = true;
+        S.normal = c.normal;
         const auto& pp = I.params(s_.material[i], mat);
-        const interaction::Wrench f = interaction::interact(c, A, W, s_.hertz_r[i], pp, cfg_.model, dt, s->hist);
-        s->F = -f.F_B;
-        s->point = c.point_m;
+        const interaction::Wrench f = interaction::interact(c, A, W, s_.hertz_r[i], pp, cfg_.model, dt, S.hist);
+        S.F = -f.F_B;
+        S.point = c.point_m;
         F -= f.F_B;
         T += f.tau_A;
         if (c.depth_m / s_.bound_r[i] > worst) worst = c.depth_m / s_.bound_r[i], worst_id = wall;
@@ -625,19 +669,19 @@ void World::computeForces() {
           apply(kMeshBase + w, c, W, M.material);
         }
       }
-      int used = 0;
-      if (had || found) {
-        for (int e = 0; e < cap; ++e) {
-          if (ws[e].wall >= 0 && !ws[e].touched) ws[e] = WallSlot{};
-          else if (ws[e].wall >= 0) ++used;
-        }
-      }
-      I.wall_used[i] = used;
+      // Contacts not found again end, and their history with them.
+      out.erase(std::remove_if(out.begin() + base, out.end(), [](const WallSlot& e) { return !e.touched; }), out.end());
+      I.wall_first[i] = base;
+      I.wall_count[i] = static_cast<int>(out.size()) - base;
       s_.f[i] += F;
       s_.tau[i] += T;
       I.wall_worst[i] = worst;
       I.wall_worst_id[i] = worst_id;
+    } else {
+      I.wall_count[i] = 0;
     }
+  }
+  std::swap(I.wall_chunk[chunk], I.wall_next[chunk]);
   }
   const double tp2 = omp_get_wtime();
   prof_.particles += tp2 - tp1;
@@ -665,11 +709,7 @@ void World::computeForces() {
   // Wall loads, summed in particle order.
   for (auto& l : plane_load_) l = WallLoad{};
   for (auto& l : mesh_load_) l = WallLoad{};
-  for (int i = 0; i < n; ++i) {
-    if (!I.wall_used[i]) continue;
-    for (int e = I.wall_off[i]; e < I.wall_off[i + 1]; ++e) {
-    const WallSlot& s = I.wall[e];
-    if (s.wall < 0) continue;
+  I.forEachWallSlot([&](const WallSlot& s) {
     const bool mesh = s.wall >= kMeshBase;
     const int w = mesh ? s.wall - kMeshBase : s.wall;
     WallLoad& L = mesh ? mesh_load_[w] : plane_load_[w];
@@ -677,8 +717,7 @@ void World::computeForces() {
     L.force -= s.F;
     L.torque += (s.point - ref).cross(-s.F);
     ++L.contacts;
-    }
-  }
+  });
   prof_.serial += omp_get_wtime() - tp2;
 }
 
@@ -701,7 +740,7 @@ void World::guard(int first) {
   }
   if (max_overlap_frac_ > cfg_.max_overlap_fraction) {
     if (std::isinf(max_overlap_frac_))
-      fail(worst_particle_, "narrowphase failure or more simultaneous wall contacts than slots");
+      fail(worst_particle_, "narrowphase failure" + (worst_with_.empty() ? std::string() : " (with " + worst_with_ + ")"));
     fail(worst_particle_, "overlap " + std::to_string(max_overlap_frac_) + " of the grain size" +
                               (worst_with_.empty() ? "" : " (with " + worst_with_ + ")") + " exceeds max_overlap_fraction " +
                               std::to_string(cfg_.max_overlap_fraction));
@@ -822,9 +861,9 @@ std::uint64_t World::stateHash() const {
 std::vector<WallContact> World::meshContacts(int w) const {
   const Impl& I = *impl_;
   std::vector<WallContact> out;
-  for (size_t i = 0; i < s_.size() && !I.wall_off.empty(); ++i)
-    for (int e = I.wall_off[i]; e < I.wall_off[i + 1]; ++e)
-      if (I.wall[e].wall == kMeshBase + w) out.push_back({static_cast<int>(i), I.wall[e].point, -I.wall[e].F});
+  I.forEachWallSlot([&](const WallSlot& e) {
+    if (e.wall == kMeshBase + w) out.push_back({e.owner, e.point, -e.F});
+  });
   return out;
 }
 
@@ -844,14 +883,14 @@ std::vector<double> World::contactForceMagnitudes() const {
       const double m = I.pair_out[k].F_B.norm();
       f[I.pairs[k].i] += m, f[I.pairs[k].j] += m;
     }
-  for (size_t i = 0; i < s_.size() && !I.wall_off.empty(); ++i)
-    for (int e = I.wall_off[i]; e < I.wall_off[i + 1]; ++e)
-      if (I.wall[e].wall >= 0) f[i] += I.wall[e].F.norm();
+  I.forEachWallSlot([&](const WallSlot& e) { f[e.owner] += e.F.norm(); });
   return f;
 }
 
 namespace {
-constexpr std::uint32_t kStateVersion = 1;
+// 2: wall contacts stored sparsely (owner and slot number per contact); 1: a dense table of
+// wall_slots_per_sub slots per sub-body, still read (converted: same contacts, same order).
+constexpr std::uint32_t kStateVersion = 2;
 
 void writeMaterial(binio::Writer& w, const laws::Material& m) {
   w.str(m.name);
@@ -888,7 +927,7 @@ void World::save(binio::Writer& w) const {
   w.pod(cfg_.dt), w.pod(cfg_.dt_safety), w.pod(cfg_.skin_fraction);
   w.pod(static_cast<int>(cfg_.model.normal)), w.pod(cfg_.model.linear_collision_time_s), w.pod(cfg_.model.kt_over_kn);
   w.pod(static_cast<int>(cfg_.narrowphase.backend)), w.pod(cfg_.narrowphase.analytic), w.pod(cfg_.narrowphase.rel_tol);
-  w.pod(cfg_.max_overlap_fraction), w.pod(cfg_.max_speed_m_s), w.pod(cfg_.wall_slots_per_sub);
+  w.pod(cfg_.max_overlap_fraction), w.pod(cfg_.max_speed_m_s);
   // shapes
   w.pod<std::uint64_t>(shapes_.size());
   for (const auto& sh : shapes_) {
@@ -919,11 +958,14 @@ void World::save(binio::Writer& w) const {
   w.pod<std::uint64_t>(I.hist.size());
   for (const auto& h : I.hist) w.pod(h.key), w.pod(h.touched), h.hist.save(w);
   w.vec3s(I.warm), w.vec3s(I.x_at_build);
-  w.pod<std::uint64_t>(I.wall.size());
-  for (const auto& e : I.wall) {
-    w.pod(e.wall), w.pod(e.sub_a), w.pod(e.touched), w.vec3(e.normal), w.vec3(e.F), w.vec3(e.point);
+  std::uint64_t nwall = 0;
+  I.forEachWallSlot([&](const WallSlot&) { ++nwall; });
+  w.pod(nwall);
+  I.forEachWallSlot([&](const WallSlot& e) {
+    w.pod(e.owner), w.pod(e.idx), w.pod(e.wall), w.pod(e.sub_a), w.pod(e.touched);
+    w.vec3(e.normal), w.vec3(e.F), w.vec3(e.point);
     e.hist.save(w);
-  }
+  });
   // last step's pair forces (diagnostics after a reload: coordination, force pictures)
   w.podVec(I.pair_contacts);
   w.pod<std::uint64_t>(I.pair_out.size());
@@ -935,8 +977,8 @@ void World::save(binio::Writer& w) const {
 std::unique_ptr<World> World::load(binio::Reader& r, int threads) {
   r.section("world state");
   const auto ver = r.pod<std::uint32_t>();
-  if (ver != kStateVersion)
-    r.fail("world state version " + std::to_string(ver) + ", this build reads version " +
+  if (ver != kStateVersion && ver != 1)
+    r.fail("world state version " + std::to_string(ver) + ", this build reads versions 1 and " +
            std::to_string(kStateVersion) + "; re-create the file with this build");
   WorldConfig cfg;
   r.section("configuration");
@@ -951,8 +993,11 @@ std::unique_ptr<World> World::load(binio::Reader& r, int threads) {
   cfg.narrowphase.backend = static_cast<Backend>(be);
   cfg.narrowphase.analytic = r.pod<bool>(), cfg.narrowphase.rel_tol = r.pod<double>();
   cfg.max_overlap_fraction = r.pod<double>(), cfg.max_speed_m_s = r.pod<double>();
-  cfg.wall_slots_per_sub = r.pod<int>();
-  if (cfg.wall_slots_per_sub < 1 || cfg.wall_slots_per_sub > 64) r.fail("wall_slots_per_sub out of range");
+  int v1_slots_per_sub = 0;  // version 1's dense wall table: slots per sub-body
+  if (ver == 1) {
+    v1_slots_per_sub = r.pod<int>();
+    if (v1_slots_per_sub < 1 || v1_slots_per_sub > 64) r.fail("wall_slots_per_sub out of range");
+  }
   cfg.threads = threads;
   auto W = std::make_unique<World>(cfg);
   r.section("shapes");
@@ -1024,11 +1069,51 @@ std::unique_ptr<World> World::load(binio::Reader& r, int threads) {
   for (auto& h : I.hist) h.key = r.pod<int>(), h.touched = r.pod<bool>(), h.hist.load(r);
   I.warm = r.vec3s();
   I.x_at_build = r.vec3s();
-  I.wall.resize(r.count(64));
-  for (auto& e : I.wall) {
-    e.wall = r.pod<int>(), e.sub_a = r.pod<int>(), e.touched = r.pod<bool>();
-    e.normal = r.vec3(), e.F = r.vec3(), e.point = r.vec3(), e.hist.load(r);
+  // Wall contacts, each checked against the walls and grains read above: in grain order, each
+  // grain's in increasing slot number, on a wall that exists, from a sub-body the grain has.
+  std::vector<WallSlot> walls;
+  bool walls_ok = true;
+  auto checkSlot = [&](const WallSlot& e) {
+    const bool mesh = e.wall >= kMeshBase;
+    const bool wall_ok = mesh ? e.wall - kMeshBase < static_cast<int>(nme) : e.wall >= 0 && e.wall < static_cast<int>(npl);
+    const bool owner_ok = e.owner >= 0 && e.owner < static_cast<int>(n);
+    walls_ok = walls_ok && wall_ok && owner_ok &&
+               e.sub_a < maxSub(W->refs_[shape[e.owner]].kind) &&
+               (walls.empty() || walls.back().owner < e.owner || (walls.back().owner == e.owner && walls.back().idx < e.idx));
+    if (walls_ok) walls.push_back(e);
+  };
+  if (ver == 1) {
+    // The dense table: per grain, slots_per_sub x its sub-bodies slots, empty ones marked -1.
+    const auto total = r.count(64);
+    size_t need = 0;
+    for (size_t i = 0; i < n; ++i) need += static_cast<size_t>(v1_slots_per_sub) * maxSub(W->refs_[shape[i]].kind);
+    if (total != need) r.fail("wall contact table does not fit the grains (damaged file)");
+    size_t e = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const int cap = v1_slots_per_sub * maxSub(W->refs_[shape[i]].kind);
+      for (int k = 0; k < cap; ++k, ++e) {
+        WallSlot s;
+        s.wall = r.pod<int>();
+        const int sub = r.pod<int>();
+        s.touched = r.pod<bool>();
+        s.normal = r.vec3(), s.F = r.vec3(), s.point = r.vec3(), s.hist.load(r);
+        if (s.wall < 0) continue;
+        if (sub < 0 || sub > 255) walls_ok = false;
+        s.owner = static_cast<int>(i), s.idx = static_cast<std::uint16_t>(k), s.sub_a = static_cast<unsigned char>(sub);
+        checkSlot(s);
+      }
+    }
+  } else {
+    const auto total = r.count(132);
+    for (std::uint64_t k = 0; k < total; ++k) {
+      WallSlot s;
+      s.owner = r.pod<int>(), s.idx = r.pod<std::uint16_t>(), s.wall = r.pod<int>(), s.sub_a = r.pod<unsigned char>();
+      s.touched = r.pod<bool>();
+      s.normal = r.vec3(), s.F = r.vec3(), s.point = r.vec3(), s.hist.load(r);
+      checkSlot(s);
+    }
   }
+  if (!walls_ok) r.fail("wall contacts are inconsistent with the walls and grains (damaged file)");
   I.pair_contacts = r.podVec<int>();
   I.pair_out.resize(r.count(72));
   for (auto& o : I.pair_out) o.F_B = r.vec3(), o.tau_A = r.vec3(), o.tau_B = r.vec3();
@@ -1036,8 +1121,8 @@ std::unique_ptr<World> World::load(binio::Reader& r, int threads) {
   W->worst_particle_ = r.pod<int>();
   W->prepareTables();
   size_t hist_need = 0;
-  bool ok = I.warm.size() == I.pairs.size() && I.x_at_build.size() == n &&
-            I.wall.size() == static_cast<size_t>(I.wall_off.back()) && W->dt_ > 0;
+  I.placeWalls(static_cast<int>(n), walls);
+  bool ok = I.warm.size() == I.pairs.size() && I.x_at_build.size() == n && W->dt_ > 0;
   for (const auto& p : I.pairs) {
     ok = ok && p.i >= 0 && p.j > p.i && p.j < static_cast<int>(n) && p.hist_off == static_cast<int>(hist_need);
     hist_need += p.cap;
@@ -1050,7 +1135,6 @@ std::unique_ptr<World> World::load(binio::Reader& r, int threads) {
     r.fail("pair force arrays are inconsistent (damaged file)");
   I.pair_overlap.assign(I.pairs.size(), 0.0);
   I.buildAdjacency(static_cast<int>(n));
-  I.countWallSlots(static_cast<int>(n));
   W->ready_ = true;
   return W;
 }

@@ -41,9 +41,6 @@ struct WorldConfig {
   NarrowphaseOptions narrowphase;
   double max_overlap_fraction = 0.25;  ///< guard: overlap beyond this fraction of grain size
   double max_speed_m_s = 1e3;          ///< guard: a grain faster than this is a blow-up
-  /// Wall contacts one sub-body may have at once (a grain in a box corner has 3; a large slab
-  /// under a wheel has 4 corners on the floor and the wheel on top).
-  int wall_slots_per_sub = 4;
 };
 
 struct PlaneWall {

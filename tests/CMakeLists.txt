@@ -35,6 +35,10 @@ interlock_test(test_wheel_bed validation interlock_wheel validation/test_wheel_b
 interlock_test(test_regression regression interlock_contact regression/test_contact_golden.cpp)
 target_compile_definitions(test_regression PRIVATE
   INTERLOCK_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/regression/golden")
+interlock_test(test_regression_world regression interlock_integrate regression/test_world_checkpoint.cpp)
+target_compile_definitions(test_regression_world PRIVATE
+  INTERLOCK_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/regression/golden"
+  INTERLOCK_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/regression/fixtures")
 
 # Command-line behaviour: bad input names the pair and the field, and exits non-zero.
 set(CLI $<TARGET_FILE:interlock>)

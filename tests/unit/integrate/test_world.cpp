@@ -3,7 +3,9 @@
 // a brute-force count computed here.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <memory>
 #include <limits>
 #include <random>
 #include <vector>
@@ -227,6 +229,49 @@ TEST(WorldBookkeeping, EndedContactLeavesNoTangentialHistory) {
   const double Fz = std::abs(w.planeLoad(0).force.z());
   EXPECT_GT(Fz, 0.0);
   EXPECT_LT(std::abs(w.planeLoad(0).force.x()), 1e-12 * Fz);
+}
+
+// A grain keeps as many wall contacts as it has. A sphere squeezed into a cubic cage, the box's
+// floor and four sides (planes) and a triangle-mesh lid, each face delta inside its surface,
+// touches all six at once; the dense table that wall contacts lived in until 2026-12-21 held four
+// per sub-body, and this run stopped at the guard on its first step. At rest each face pushes with
+// the Hertz force of delta against a rigid flat, 4/3 E* sqrt(r) delta^1.5 with E* = E / (2 (1 -
+// nu^2)) (a wall of the grain's own material), and the six cancel.
+TEST(World, SphereSqueezedInACageFeelsAllSixWallsWithTheHertzForceOfItsOverlap) {
+  WorldConfig cfg;
+  cfg.gravity = Vec3::Zero();
+  World w(cfg);
+  const laws::Material mat = elastic(1e7);
+  const int m = w.addMaterial(mat);
+  const double r = 0.01, delta = 2e-5, side = 2 * (r - delta);
+  const int s = w.addShape(Sphere(r));
+  Pose X;
+  X.position_m = Vec3::Constant(0.5 * side);
+  w.addParticle(s, m, X);
+  addOpenBox(w, m, side);
+  // The lid at z = side, facing down into the cage (counter-clockwise seen from below).
+  std::vector<Vec3> v = {Vec3(-side, -side, side), Vec3(2 * side, -side, side), Vec3(2 * side, 2 * side, side),
+                         Vec3(-side, 2 * side, side)};
+  std::vector<std::array<int, 3>> t = {{0, 2, 1}, {0, 3, 2}};
+  MeshWall lid;
+  lid.name = "lid", lid.material = m;
+  lid.mesh = std::make_shared<TriangleMesh>(std::move(v), std::move(t), "lid");
+  w.addMesh(lid);
+  w.setTimeStep(1e-6);
+  w.step(10);
+  const double E_star = mat.E_Pa / (2 * (1 - mat.nu * mat.nu));
+  const double F = 4.0 / 3.0 * E_star * std::sqrt(r) * std::pow(delta, 1.5);
+  Vec3 sum = Vec3::Zero();
+  for (int p = 0; p < w.numPlanes(); ++p) {
+    EXPECT_EQ(w.planeLoad(p).contacts, 1) << w.plane(p).name;
+    EXPECT_NEAR(w.planeLoad(p).force.norm(), F, 1e-6 * F) << w.plane(p).name;
+    sum += w.planeLoad(p).force;
+  }
+  EXPECT_EQ(w.meshLoad(0).contacts, 1);
+  EXPECT_NEAR(w.meshLoad(0).force.norm(), F, 1e-6 * F);
+  sum += w.meshLoad(0).force;
+  EXPECT_LT(sum.norm(), 1e-9 * F);
+  EXPECT_LT((w.state().x[0] - X.position_m).norm(), 1e-9 * r);
 }
 
 // Tri-sphere pairs are computed in the pair loop itself, from sub-sphere centres placed once per

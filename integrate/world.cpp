@@ -74,10 +74,21 @@ Pose poseOf(const ParticleState& s, int i) {
 struct World::Impl {
   std::vector<Pair> pairs;
   std::vector<HistSlot> hist;
+  // Per listed pair, the narrowphase's warm-start direction (GJK, SAT). Empty in worlds whose
+  // pairs all go through analytic cells (spheres and tri-spheres), which never read it: 24 B a pair.
   std::vector<Vec3> warm;
   std::vector<interaction::Wrench> pair_out;
   std::vector<int> pair_contacts;
-  std::vector<double> pair_overlap;
+  // The guard's worst overlap, as a fraction of the grain size, per chunk of kPairChunk listed
+  // pairs (the pair loop's unit of work): the largest and the first pair holding it. A per-pair
+  // array cost 8 B a pair for a value read once per step.
+  static constexpr int kPairChunk = 256;
+  struct ChunkWorst {
+    double value = 0;
+    int first = -1;  // pair (pair chunks) or grain (wall chunks) with `value`, the first if tied
+    int with = -1;   // wall chunks: the wall (plane w: w; mesh w: kMeshBase + w)
+  };
+  std::vector<ChunkWorst> pair_worst;
   std::vector<Vec3> x_at_build;
   // Polyhedron pairs apart along their warm direction: a speed-only cache, never checkpointed
   // (it cannot change an answer), kept only in worlds with polyhedra. travel[i] bounds how far
@@ -95,16 +106,14 @@ struct World::Impl {
   std::vector<int> adj_off, adj;  // per particle: its pairs, 2 * pair + (0: as i, 1: as j), in pair order
   double skin = 0;
   // Wall contacts, per chunk of kWallChunk consecutive grains: the chunk's grains' slots in grain
-  // order, each grain's in slot-number order. A chunk is one unit of the per-particle loop, so a
+  // order, each grain's in slot-number order (a grain's are found by walking its chunk's list in
+  // step with the grains: no per-grain index). A chunk is one unit of the per-particle loop, so a
   // thread rebuilds its chunks' lists alone (into wall_next, then swapped): no shared growth, and
   // the lists' order, hence every sum over them, is independent of the thread count.
   static constexpr int kWallChunk = 512;
   std::vector<std::vector<WallSlot>> wall_chunk, wall_next;
-  std::vector<int> wall_first;  // per grain: its first slot in its chunk's list
-  std::vector<int> wall_count;  // per grain: its slots (0: it touches no wall)
   std::vector<laws::PairParams> pp;  // material pair table
-  std::vector<double> wall_worst;
-  std::vector<int> wall_worst_id;  ///< the wall of wall_worst (for the guard's message)
+  std::vector<ChunkWorst> wall_worst;  // per wall chunk: the worst wall overlap, its grain and wall
   std::vector<Hot> hot;
   // A tri-sphere's three sub-sphere centres in world [m] (3 per particle; empty in worlds without
   // tri-spheres), placed once per force evaluation with the pair table's own expression
@@ -118,7 +127,6 @@ struct World::Impl {
   void resizeWalls(int n) {
     const size_t chunks = (static_cast<size_t>(n) + kWallChunk - 1) / kWallChunk;
     wall_chunk.resize(chunks), wall_next.resize(chunks);
-    wall_first.resize(n, 0), wall_count.resize(n, 0);
   }
   // Every wall slot, in grain order and each grain's in slot order.
   template <class F>
@@ -128,13 +136,9 @@ struct World::Impl {
   }
   // Places loaded slots (grain order, then slot order: checked by the loader) into their chunks.
   void placeWalls(int n, const std::vector<WallSlot>& slots) {
-    wall_chunk.clear(), wall_next.clear(), wall_first.clear(), wall_count.clear();
+    wall_chunk.clear(), wall_next.clear();
     resizeWalls(n);
-    for (const auto& e : slots) {
-      auto& c = wall_chunk[e.owner / kWallChunk];
-      if (wall_count[e.owner]++ == 0) wall_first[e.owner] = static_cast<int>(c.size());
-      c.push_back(e);
-    }
+    for (const auto& e : slots) wall_chunk[e.owner / kWallChunk].push_back(e);
   }
   void buildAdjacency(int n) {
     adj_off.assign(n + 1, 0);
@@ -276,6 +280,11 @@ void World::prepareTables() {
 
 void World::ensureReady() {
   if (ready_) return;
+  // Particles arrive one push_back at a time, which leaves each array's capacity up to twice its
+  // size (326 B a sphere held for 249 B used, at 400k): give the slack back once they are in.
+  auto fit = [](auto&... v) { (v.shrink_to_fit(), ...); };
+  fit(s_.x, s_.q, s_.v, s_.L, s_.f, s_.tau, s_.inv_mass, s_.inv_inertia, s_.shape, s_.material, s_.mass, s_.bound_r,
+      s_.hertz_r, s_.inertia_mean, s_.inertia, s_.fixed);
   prepareTables();
   if (dt_ <= 0) dt_ = suggestTimeStep();
   ready_ = true;
@@ -299,6 +308,10 @@ void World::setMaterial(int idx, const laws::Material& m) {
 void World::rebuildNeighbours() {
   Impl& I = *impl_;
   const int n = static_cast<int>(s_.size());
+  // What the new list does not carry over goes first: the old list's forces, per-grain pair
+  // lists and gap certificates (80 B a sphere pair) would otherwise sit beside the new list's
+  // arrays at the rebuild's peak.
+  I.pair_out = {}, I.adj = {}, I.apart = {};
   double rmax = 0;
   for (double r : s_.bound_r) rmax = std::max(rmax, r);
   I.skin = cfg_.skin_fraction * rmax;
@@ -365,7 +378,7 @@ void World::rebuildNeighbours() {
   }
   // History pool, and carry-over from the previous list (both sorted by (i, j)).
   std::vector<HistSlot> hist;
-  std::vector<Vec3> warm(pairs.size(), Vec3::Zero());
+  std::vector<Vec3> warm(needsWarm() ? pairs.size() : 0, Vec3::Zero());
   std::vector<int> contacts(pairs.size(), 0);  // carried too: the pair loop reads it as "has history"
   int off = 0;
   for (auto& p : pairs) {
@@ -382,7 +395,7 @@ void World::rebuildNeighbours() {
       ++o;
     if (o < I.pairs.size() && I.pairs[o].i == p.i && I.pairs[o].j == p.j) {
       std::copy_n(I.hist.begin() + I.pairs[o].hist_off, p.cap, hist.begin() + p.hist_off);
-      warm[k] = I.warm[o];
+      if (!warm.empty() && !I.warm.empty()) warm[k] = I.warm[o];
       contacts[k] = I.pair_contacts[o];
     }
   }
@@ -391,13 +404,19 @@ void World::rebuildNeighbours() {
   I.warm = std::move(warm);
   I.pair_out.assign(I.pairs.size(), {});
   I.pair_contacts = std::move(contacts);
-  I.pair_overlap.assign(I.pairs.size(), 0.0);
   if (I.track_travel) I.apart.assign(I.pairs.size(), -kInf);
   I.x_at_build = s_.x;
   // Per-particle pair lists in pair order: the force sum then runs in parallel over particles
   // and still adds each particle's terms in one fixed order (bit-identical at any thread count).
   I.buildAdjacency(n);
   ++rebuilds_;
+}
+
+bool World::needsWarm() const {
+  if (!cfg_.narrowphase.analytic) return true;
+  for (const auto& r : refs_)
+    if (r.kind != ShapeKind::Sphere && r.kind != ShapeKind::TriSphere) return true;
+  return false;
 }
 
 void World::fillHot(int i) {
@@ -447,12 +466,20 @@ void World::computeForces() {
     I.apart.assign(I.track_travel ? np : 0, -kInf);
   }
   if (I.track_travel && I.apart.size() != static_cast<size_t>(np)) I.apart.assign(np, -kInf);
+  // Analytic cells switched off since the list was built (a benchmark comparing backends): the
+  // generic path warm-starts from here, as from a new list.
+  if (needsWarm() && I.warm.size() != static_cast<size_t>(np)) I.warm.assign(np, Vec3::Zero());
+  const int npc = (np + Impl::kPairChunk - 1) / Impl::kPairChunk;
+  I.pair_worst.resize(npc);
   const double tp0 = omp_get_wtime();
 #pragma omp parallel num_threads(cfg_.threads)
   {
   Manifold m;  // one per thread, cleared per pair (not re-initialised: nine contacts' worth)
-#pragma omp for schedule(dynamic, 256)
-  for (int k = 0; k < np; ++k) {
+#pragma omp for schedule(dynamic, 1)
+  for (int pc = 0; pc < npc; ++pc) {
+  Impl::ChunkWorst cw;
+  const int k_end = std::min(np, (pc + 1) * Impl::kPairChunk);
+  for (int k = pc * Impl::kPairChunk; k < k_end; ++k) {
     const Pair& p = I.pairs[k];
     // Most listed pairs are not in contact (the skin): touch their memory as little as possible.
     // A pair holds history exactly when it touched last step (untouched slots are cleared at the
@@ -497,7 +524,7 @@ void World::computeForces() {
       // support queries of the warm direction.
     } else {
       NarrowphaseOptions opt = cfg_.narrowphase;
-      opt.warm_dir = &I.warm[k];
+      opt.warm_dir = I.warm.empty() ? nullptr : &I.warm[k];
       double gap = 0;
       if (poly_poly) opt.warm_gap = &gap;
       st = collide(refs_[s_.shape[p.i]], poseOf(s_, p.i), refs_[s_.shape[p.j]], poseOf(s_, p.j), opt, m);
@@ -532,15 +559,15 @@ void World::computeForces() {
       for (int c = 0; c < p.cap; ++c)
         if (hs[c].key >= 0 && !hs[c].touched) hs[c] = HistSlot{};  // the contact ended: its history goes
     I.pair_contacts[k] = m.n;
-    I.pair_overlap[k] = worst;
+    if (worst > cw.value) cw.value = worst, cw.first = k;
+  }
+  I.pair_worst[pc] = cw;
   }
   }
   const double tp1 = omp_get_wtime();
   prof_.pairs += tp1 - tp0;
   // Per particle, in parallel: gravity, then its pair terms in pair order, then its walls.
   // Each particle owns its sums and wall slots: bit-identical whatever the thread count.
-  I.wall_worst.resize(n);
-  I.wall_worst_id.resize(n);
   // Plane normals and offsets once per step (not once per particle and plane).
   std::vector<Vec3> plane_n(planes_.size());
   std::vector<double> plane_o(planes_.size());
@@ -552,12 +579,15 @@ void World::computeForces() {
   double mesh_s = 0;
   long mesh_q = 0;
   const int nchunk = static_cast<int>(I.wall_chunk.size());
+  I.wall_worst.assign(nchunk, {});
 #pragma omp parallel for schedule(dynamic, 1) num_threads(cfg_.threads) reduction(+ : mesh_s, mesh_q)
   for (int chunk = 0; chunk < nchunk; ++chunk) {
   // This chunk's wall slots: read from the last step's list, written to the next one.
   const std::vector<WallSlot>& prev = I.wall_chunk[chunk];
   std::vector<WallSlot>& out = I.wall_next[chunk];
   out.clear();
+  size_t cursor = 0;  // prev is in grain order: the grains' slots are met in turn
+  Impl::ChunkWorst cw;
   const int i_end = std::min(n, (chunk + 1) * Impl::kWallChunk);
   for (int i = chunk * Impl::kWallChunk; i < i_end; ++i) {
     Vec3 fi = s_.mass[i] * cfg_.gravity, ti = Vec3::Zero();
@@ -575,17 +605,18 @@ void World::computeForces() {
     }
     s_.f[i] = fi;
     s_.tau[i] = ti;
-    I.wall_worst[i] = 0;
     if (walls) {
       // The grain's slots from the last step, untouched so far, become the tail of `out`
       // (out[base, end)); contacts found now update them or are inserted in slot-number order,
       // and those not found again are dropped at the end. Most grains touch no wall and copy
       // nothing.
       const int base = static_cast<int>(out.size());
-      if (I.wall_count[i] > 0) {
-        const auto first = prev.begin() + I.wall_first[i];
-        out.insert(out.end(), first, first + I.wall_count[i]);
+      if (cursor < prev.size() && prev[cursor].owner == i) {
+        size_t last = cursor;
+        while (last < prev.size() && prev[last].owner == i) ++last;
+        out.insert(out.end(), prev.begin() + cursor, prev.begin() + last);
         for (int e = base; e < static_cast<int>(out.size()); ++e) out[e].touched = false;
+        cursor = last;
       }
       const interaction::Body A = kin(i);
       const ShapeRef& ref = refs_[s_.shape[i]];
@@ -671,39 +702,38 @@ void World::computeForces() {
       }
       // Contacts not found again end, and their history with them.
       out.erase(std::remove_if(out.begin() + base, out.end(), [](const WallSlot& e) { return !e.touched; }), out.end());
-      I.wall_first[i] = base;
-      I.wall_count[i] = static_cast<int>(out.size()) - base;
       s_.f[i] += F;
       s_.tau[i] += T;
-      I.wall_worst[i] = worst;
-      I.wall_worst_id[i] = worst_id;
-    } else {
-      I.wall_count[i] = 0;
+      if (worst > cw.value) cw.value = worst, cw.first = i, cw.with = worst_id;
     }
   }
+  I.wall_worst[chunk] = cw;
   std::swap(I.wall_chunk[chunk], I.wall_next[chunk]);
   }
   const double tp2 = omp_get_wtime();
   prof_.particles += tp2 - tp1;
   prof_.mesh_thread += mesh_s;
   prof_.mesh_queries += mesh_q;
-  // Worst overlap: a max, independent of order; the particle is looked up only when needed.
+  // Worst overlap: a max, independent of order. Chunks are in pair (grain) order and each holds
+  // its first pair (grain) at its maximum, so the first chunk at the maximum names the first pair
+  // (grain) at it, whatever the thread count.
   double worst = 0;
-#pragma omp parallel for schedule(static) num_threads(cfg_.threads) reduction(max : worst)
-  for (int k = 0; k < np; ++k) worst = std::max(worst, I.pair_overlap[k]);
-#pragma omp parallel for schedule(static) num_threads(cfg_.threads) reduction(max : worst)
-  for (int i = 0; i < n; ++i) worst = std::max(worst, I.wall_worst[i]);
+  for (const auto& c : I.pair_worst) worst = std::max(worst, c.value);
+  for (const auto& c : I.wall_worst) worst = std::max(worst, c.value);
   max_overlap_frac_ = worst;
   worst_particle_ = -1;
   worst_with_.clear();
   if (worst > cfg_.max_overlap_fraction) {
-    for (int k = 0; k < np && worst_particle_ < 0; ++k)
-      if (I.pair_overlap[k] == worst) worst_particle_ = I.pairs[k].i, worst_with_ = "particle " + std::to_string(I.pairs[k].j);
-    for (int i = 0; i < n && worst_particle_ < 0; ++i)
-      if (I.wall_worst[i] == worst) {
-        worst_particle_ = i;
-        const int id = I.wall_worst_id[i];
-        worst_with_ = id >= kMeshBase ? "mesh wall " + std::to_string(id - kMeshBase) : "plane wall " + std::to_string(id);
+    for (const auto& c : I.pair_worst)
+      if (c.value == worst) {
+        worst_particle_ = I.pairs[c.first].i, worst_with_ = "particle " + std::to_string(I.pairs[c.first].j);
+        break;
+      }
+    for (const auto& c : I.wall_worst)
+      if (worst_particle_ < 0 && c.value == worst) {
+        worst_particle_ = c.first;
+        worst_with_ = c.with >= kMeshBase ? "mesh wall " + std::to_string(c.with - kMeshBase) : "plane wall " + std::to_string(c.with);
+        break;
       }
   }
   // Wall loads, summed in particle order.
@@ -842,6 +872,8 @@ double World::contactsPerParticle() const {
   return s_.size() ? 2.0 * c / s_.size() : 0.0;
 }
 
+std::size_t World::listedPairs() const { return impl_->pairs.size(); }
+
 std::uint64_t World::stateHash() const {
   std::uint64_t h = 1469598103934665603ull;
   auto mix = [&](const void* p, size_t nbytes) {
@@ -857,6 +889,31 @@ std::uint64_t World::stateHash() const {
   return h;
 }
 
+
+namespace {
+template <class T>
+std::size_t held(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+}  // namespace
+
+std::vector<std::pair<std::string, std::size_t>> World::memoryUse() const {
+  const Impl& I = *impl_;
+  const ParticleState& s = s_;
+  const std::size_t particles = held(s.x) + held(s.q) + held(s.v) + held(s.L) + held(s.f) + held(s.tau) +
+                                held(s.inv_mass) + held(s.inv_inertia) + held(s.shape) + held(s.material) + held(s.mass) +
+                                held(s.bound_r) + held(s.hertz_r) + held(s.inertia_mean) + held(s.inertia) + held(s.fixed);
+  const std::size_t pairs = held(I.pairs) + held(I.hist) + held(I.warm) + held(I.pair_out) + held(I.pair_contacts) +
+                            held(I.pair_worst) + held(I.apart) + held(I.adj_off) + held(I.adj);
+  std::size_t walls = held(I.wall_worst) + held(I.wall_chunk) + held(I.wall_next);
+  for (const auto& c : I.wall_chunk) walls += held(c);
+  for (const auto& c : I.wall_next) walls += held(c);
+  return {{"particles", particles},
+          {"pair_loop_copy", held(I.hot) + held(I.sub_x)},
+          {"pairs", pairs},
+          {"wall_contacts", walls},
+          {"other", held(I.x_at_build) + held(I.travel) + held(I.x_end) + held(I.q_end)}};
+}
 
 std::vector<WallContact> World::meshContacts(int w) const {
   const Impl& I = *impl_;
@@ -1122,7 +1179,7 @@ std::unique_ptr<World> World::load(binio::Reader& r, int threads) {
   W->prepareTables();
   size_t hist_need = 0;
   I.placeWalls(static_cast<int>(n), walls);
-  bool ok = I.warm.size() == I.pairs.size() && I.x_at_build.size() == n && W->dt_ > 0;
+  bool ok = (I.warm.size() == I.pairs.size() || I.warm.empty()) && I.x_at_build.size() == n && W->dt_ > 0;
   for (const auto& p : I.pairs) {
     ok = ok && p.i >= 0 && p.j > p.i && p.j < static_cast<int>(n) && p.hist_off == static_cast<int>(hist_need);
     hist_need += p.cap;
@@ -1133,7 +1190,6 @@ std::unique_ptr<World> World::load(binio::Reader& r, int threads) {
   I.skin = W->cfg_.skin_fraction * rmax;
   if (I.pair_contacts.size() != I.pairs.size() || I.pair_out.size() != I.pairs.size())
     r.fail("pair force arrays are inconsistent (damaged file)");
-  I.pair_overlap.assign(I.pairs.size(), 0.0);
   I.buildAdjacency(static_cast<int>(n));
   W->ready_ = true;
   return W;

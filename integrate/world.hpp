@@ -9,6 +9,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "contact/interaction.hpp"
@@ -128,6 +129,8 @@ class World {
   Vec3 linearMomentum() const;
   Vec3 angularMomentum() const;    ///< about the origin
   double contactsPerParticle() const;
+  /// Pairs in the neighbour list (bounding spheres within the skin), touching or not.
+  std::size_t listedPairs() const;
   /// Grain-grain contacts (sub-contacts counted once per touching pair) of each particle.
   std::vector<int> contactCounts() const;
   /// Sum of the contact force magnitudes on each particle [N] (grains and walls), last step.
@@ -145,6 +148,12 @@ class World {
     long mesh_queries = 0;
   };
   const Profile& profile() const { return prof_; }
+  /// Bytes the world's arrays hold now (their capacity), by part: "particles" (the state arrays),
+  /// "pair_loop_copy" (the packed per-grain record and tri-sphere centres), "pairs" (neighbour
+  /// list, contact history, pair forces and flags, per-grain pair lists), "wall_contacts" and
+  /// "other" (positions at the last list build, polyhedron travel). Transient buffers of a list
+  /// rebuild are not included: the memory benchmark reads peak RSS for those.
+  std::vector<std::pair<std::string, std::size_t>> memoryUse() const;
   /// Order-dependent hash of positions, orientations and velocities (bit-level determinism).
   std::uint64_t stateHash() const;
 
@@ -160,6 +169,8 @@ class World {
   void prepareTables();
   void computeForces();
   void fillHot(int i);  ///< the pair loop's packed copy of particle i
+  /// Whether a pair can reach the generic narrowphase, which keeps a warm-start direction per pair.
+  bool needsWarm() const;
   void rebuildNeighbours();
   void guard(int first_bad);  ///< first_bad: first particle failing the speed/NaN scan, or N
 

@@ -37,6 +37,8 @@ SettleBenchResult runSettleBench(const scenes::SettleBoxParams& p, int steps) {
   r.dense_particle_steps_per_s = dense > 0 ? n * dense / std::chrono::duration<double>(t3 - t2).count() : 0;
   r.contacts_per_particle = w->contactsPerParticle();
   r.peak_rss_mb = util::peakRssMb();
+  for (const auto& [part, bytes] : w->memoryUse()) r.bytes_per_particle.emplace_back(part, bytes / n);
+  r.pairs_per_particle = w->listedPairs() / n;
   r.particles = static_cast<int>(n);
   r.steps = steps;
   r.threads = p.world.threads;

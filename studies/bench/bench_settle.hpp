@@ -16,6 +16,10 @@ struct SettleBenchResult {
   std::string shape;
   std::string state_hash;  ///< World::stateHash() after the last step, hex
   World::Profile profile;
+  /// World::memoryUse() after the last step [bytes per particle], by part, and listed pairs per
+  /// particle then: where the peak RSS goes.
+  std::vector<std::pair<std::string, double>> bytes_per_particle;
+  double pairs_per_particle = 0;
   std::string json() const;
 };
 SettleBenchResult runSettleBench(const scenes::SettleBoxParams& p, int steps);

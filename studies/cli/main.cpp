@@ -3,6 +3,9 @@
 // field and the fix, and exits non-zero.
 #include <CLI/CLI.hpp>
 #include <unistd.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include <cstdio>
 #include <cstdlib>
@@ -87,7 +90,19 @@ void boundOpenMpSpinning(char** argv) {
 }
 }  // namespace
 
+// Large blocks always from mmap, so freed ones go back to the system. glibc otherwise raises its
+// mmap threshold to the size of each large block freed (up to 32 MB), after which the neighbour
+// list's arrays, rebuilt every few hundred steps at a slightly different size, come from the heap
+// and leave freed holes there: peak RSS of 400,000 falling spheres after 2,000 steps was 1,018 B a
+// sphere with the default and 825 B with this, at the same speed (docs/engine.md, 2026-12-21).
+void keepLargeBlocksReturnable() {
+#ifdef __GLIBC__
+  mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+#endif
+}
+
 int main(int argc, char** argv) {
+  keepLargeBlocksReturnable();
   boundOpenMpSpinning(argv);
   CLI::App app{"interlock: DEM with polyhedral, tri-sphere and sphere grains"};
   app.require_subcommand(1);

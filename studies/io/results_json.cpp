@@ -103,6 +103,8 @@ void to_json(json& j, const SettleBenchResult& r) {
   fieldsToJson(j, r);
   j["benchmark"] = "settle";
   j["profile_s"] = r.profile;  // wall seconds per phase
+  for (const auto& [part, b] : r.bytes_per_particle) j["bytes_per_particle"][part] = b;
+  j["pairs_per_particle"] = r.pairs_per_particle;
 }
 void from_json(const json& j, SettleBenchResult& r) {
   fieldsFromJson(j, r);

@@ -178,10 +178,25 @@ void Rig::stepOnce() {
            << "not help. Use a bed at least " << 1e3 * (sink + 5 * d)
            << " mm deep (the sinkage plus 5 grain sizes), a lighter load, or a shorter drive.";
       } else {
+        // Crushed against that wall only if the grain is next to it (centre within 2 grain sizes):
+        // in a narrow box the wheel is near a side wall all along, and a grain jammed under a
+        // grouser in mid-bed is not that wall's doing. (The Ding grousered polyhedral cases that
+        // named a wall had their grains 7.5-15 grain sizes from it: docs/shape_question.md.)
+        const Vec3 n = P.X.orientation * Vec3::UnitZ();
+        const bool known = e.particle >= 0 && e.particle < static_cast<int>(w_->state().size());
+        const double grain_gap = known ? n.dot(w_->state().x[e.particle] - P.X.position_m) : 0.0;
         os << "The wheel is " << 1e3 * gap_near << " mm from plane wall " << near << " ('" << P.name
-           << "'), under 3 grain sizes (d = " << 1e3 * d << " mm), so grains are crushed between wheel and wall and "
-           << "a smaller time step will not help. Keep the wheel farther from it: a larger rig.start_x_m or "
-           << "rig.margin_m, or a longer or wider bed.";
+           << "'), under 3 grain sizes (d = " << 1e3 * d << " mm)";
+        if (!known || grain_gap < 2 * d) {
+          if (known) os << ", and the grain's centre " << 1e3 * grain_gap << " mm from it";
+          os << ", so grains are crushed between wheel and wall and a smaller time step will not help. Keep the wheel "
+             << "farther from it: a larger rig.start_x_m or rig.margin_m, or a longer or wider bed.";
+        } else {
+          os << ", but the grain's centre is " << 1e3 * grain_gap << " mm (" << grain_gap / d
+             << " grain sizes) from it, so it was not crushed against that wall: it was jammed between the wheel and "
+             << "its neighbours. A smaller time step (rig.dt_scale) helps only if the overlap builds up within a few "
+             << "steps; a wider or longer bed is a test of the wall's part in it.";
+        }
       }
       throw InstabilityError(os.str(), e.step, e.time_s, e.particle, e.symptom);
     }

@@ -22,21 +22,15 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 int maxSub(ShapeKind k) { return k == ShapeKind::TriSphere ? 3 : 1; }
 
 // Per-contact history, carried from step to step while the contact persists.
-// One sub-contact's history of a listed pair, carried from step to step while the contact
-// persists. Stored sparsely, like wall contacts: only pairs that touch hold any (a dense table of
-// every sub-pair of every listed pair cost 56 B per sphere pair and 504 B per tri-sphere pair).
-// Contacts find their history by key, which is unique within a pair, so the records' order
-// within a pair changes nothing.
-struct PairHist {
-  int k = -1;    // the pair's index in the neighbour list
-  int key = -1;  // sub_a * 3 + sub_b
+struct HistSlot {
+  int key = -1;  // sub_a * 3 + sub_b; -1 empty
   bool touched = false;
   interaction::History hist;  // the composed interaction's, opaque here
 };
 
 // One grain's contact with one wall surface, carried while it persists. Stored sparsely: only
-// grains that touch a wall hold any (a dense table of a few slots per grain was ~0.5 kB per
-// sphere and ~3 kB per tri-sphere in the wheel scene, nearly all of it empty).
+// grains that touch a wall hold any (the dense table of 4 slots per sub-body it replaced was
+// 544 B per sphere and 1.6 kB per tri-sphere, nearly all of it empty).
 struct WallSlot {
   int wall = -1;   // plane w: w; mesh w: kMeshBase + w
   int owner = -1;  // the grain
@@ -54,10 +48,6 @@ struct WallSlot {
 constexpr int kMeshBase = 1 << 20;
 
 struct Pair {
-  int i, j;
-};
-// Version 1's pair record: the pair and its slots in the dense history table.
-struct PairV1 {
   int i, j;
   int hist_off, cap;
 };
@@ -83,9 +73,7 @@ Pose poseOf(const ParticleState& s, int i) {
 
 struct World::Impl {
   std::vector<Pair> pairs;
-  // Contact histories, per chunk of kPairChunk listed pairs (the pair loop's unit of work), in
-  // pair order: rebuilt each step by the thread that runs the chunk (into hist_next, swapped).
-  std::vector<std::vector<PairHist>> hist_chunk, hist_next;
+  std::vector<HistSlot> hist;
   // Per listed pair, the narrowphase's warm-start direction (GJK, SAT). Empty in worlds whose
   // pairs all go through analytic cells (spheres and tri-spheres), which never read it: 24 B a pair.
   std::vector<Vec3> warm;
@@ -383,41 +371,36 @@ void World::rebuildNeighbours() {
 #pragma omp parallel for schedule(static) num_threads(cfg_.threads)
     for (int i = 0; i < n; ++i) {
       int k = cnt[i];
-      visit(i, [&](int j) { pairs[k++] = {i, j}; });
+      visit(i, [&](int j) { pairs[k++] = {i, j, 0, 0}; });
       std::sort(pairs.begin() + cnt[i], pairs.begin() + cnt[i + 1],
                 [](const Pair& a, const Pair& b) { return a.j < b.j; });
     }
   }
-  // Carry-over from the previous list (both sorted by (i, j)): histories, warm directions and
-  // contact counts of the pairs still listed. The old histories are in pair order across their
-  // chunks, and matched old pairs come in increasing order, so one cursor walks them.
-  const size_t npc_new = (pairs.size() + Impl::kPairChunk - 1) / Impl::kPairChunk;
-  std::vector<std::vector<PairHist>> hist(npc_new);
+  // History pool, and carry-over from the previous list (both sorted by (i, j)).
+  std::vector<HistSlot> hist;
   std::vector<Vec3> warm(needsWarm() ? pairs.size() : 0, Vec3::Zero());
   std::vector<int> contacts(pairs.size(), 0);  // carried too: the pair loop reads it as "has history"
-  size_t o = 0, hc = 0, hp = 0;  // old pair; old history chunk and position in it
+  int off = 0;
+  for (auto& p : pairs) {
+    p.hist_off = off;
+    p.cap = maxSub(refs_[s_.shape[p.i]].kind) * maxSub(refs_[s_.shape[p.j]].kind);
+    off += p.cap;
+  }
+  hist.resize(off);
+  size_t o = 0;
   for (size_t k = 0; k < pairs.size(); ++k) {
     const Pair& p = pairs[k];
     while (o < I.pairs.size() &&
            (I.pairs[o].i < p.i || (I.pairs[o].i == p.i && I.pairs[o].j < p.j)))
       ++o;
     if (o < I.pairs.size() && I.pairs[o].i == p.i && I.pairs[o].j == p.j) {
+      std::copy_n(I.hist.begin() + I.pairs[o].hist_off, p.cap, hist.begin() + p.hist_off);
       if (!warm.empty() && !I.warm.empty()) warm[k] = I.warm[o];
       contacts[k] = I.pair_contacts[o];
-      if (contacts[k] > 0)
-        for (;; ++hp) {
-          while (hc < I.hist_chunk.size() && hp >= I.hist_chunk[hc].size()) ++hc, hp = 0;
-          if (hc == I.hist_chunk.size() || I.hist_chunk[hc][hp].k > static_cast<int>(o)) break;
-          if (I.hist_chunk[hc][hp].k < static_cast<int>(o)) continue;
-          PairHist h = I.hist_chunk[hc][hp];
-          h.k = static_cast<int>(k);
-          hist[k / Impl::kPairChunk].push_back(h);
-        }
     }
   }
   I.pairs = std::move(pairs);
-  I.hist_chunk = std::move(hist);
-  I.hist_next.assign(npc_new, {});
+  I.hist = std::move(hist);
   I.warm = std::move(warm);
   I.pair_out.assign(I.pairs.size(), {});
   I.pair_contacts = std::move(contacts);
@@ -495,23 +478,17 @@ void World::computeForces() {
 #pragma omp for schedule(dynamic, 1)
   for (int pc = 0; pc < npc; ++pc) {
   Impl::ChunkWorst cw;
-  const std::vector<PairHist>& prev = I.hist_chunk[pc];
-  std::vector<PairHist>& out = I.hist_next[pc];
-  out.clear();
-  size_t cursor = 0;  // prev is in pair order: the pairs' histories are met in turn
   const int k_end = std::min(np, (pc + 1) * Impl::kPairChunk);
   for (int k = pc * Impl::kPairChunk; k < k_end; ++k) {
     const Pair& p = I.pairs[k];
-    // Most listed pairs are not in contact (the skin) and hold no history. A pair that touched
-    // last step brings its records over, untouched so far, as the tail of `out` (out[base, end)).
-    const size_t base = out.size();
-    if (cursor < prev.size() && prev[cursor].k == k) {
-      size_t last = cursor;
-      while (last < prev.size() && prev[last].k == k) ++last;
-      out.insert(out.end(), prev.begin() + cursor, prev.begin() + last);
-      for (size_t e = base; e < out.size(); ++e) out[e].touched = false;
-      cursor = last;
-    }
+    // Most listed pairs are not in contact (the skin): touch their memory as little as possible.
+    // A pair holds history exactly when it touched last step (untouched slots are cleared at the
+    // end of each step), so pairs that did not touch skip their slots' cache lines entirely.
+    HistSlot* hs = I.hist.data() + p.hist_off;
+    const bool had = I.pair_contacts[k] > 0;
+    if (had)
+      for (int c = 0; c < p.cap; ++c)
+        if (hs[c].key >= 0) hs[c].touched = false;
     m.clear();
     Status st = Status::Ok;
     const Hot& hi = I.hot[p.i];
@@ -564,18 +541,13 @@ void World::computeForces() {
       const double R = Ri * Rj / (Ri + Rj);
       for (int c = 0; c < m.n; ++c) {
         const int key = m.c[c].sub_a * 3 + m.c[c].sub_b;
-        // This sub-pair's history (several contacts of one face pair share key 0, and one
-        // history, as they did in the dense table), or a new one from zero.
-        size_t e = base;
-        while (e < out.size() && out[e].key != key) ++e;
-        if (e == out.size()) {
-          PairHist fresh;
-          fresh.k = k, fresh.key = key;
-          out.push_back(fresh);
-        }
-        PairHist& h = out[e];
-        h.touched = true;
-        const interaction::Wrench f = interaction::interact(m.c[c], A, B, R, pp, cfg_.model, dt, h.hist);
+        HistSlot* h = nullptr;
+        for (int e = 0; e < p.cap && !h; ++e)
+          if (hs[e].key == key) h = &hs[e];
+        for (int e = 0; e < p.cap && !h; ++e)
+          if (hs[e].key < 0) h = &hs[e], *h = HistSlot{}, h->key = key;
+        h->touched = true;
+        const interaction::Wrench f = interaction::interact(m.c[c], A, B, R, pp, cfg_.model, dt, h->hist);
         sum.F_B += f.F_B;
         sum.tau_A += f.tau_A;
         sum.tau_B += f.tau_B;
@@ -583,13 +555,13 @@ void World::computeForces() {
       }
       I.pair_out[k] = sum;
     }
-    // Contacts not found again ended: their history goes.
-    out.erase(std::remove_if(out.begin() + base, out.end(), [](const PairHist& h) { return !h.touched; }), out.end());
+    if (had)
+      for (int c = 0; c < p.cap; ++c)
+        if (hs[c].key >= 0 && !hs[c].touched) hs[c] = HistSlot{};  // the contact ended: its history goes
     I.pair_contacts[k] = m.n;
     if (worst > cw.value) cw.value = worst, cw.first = k;
   }
   I.pair_worst[pc] = cw;
-  std::swap(I.hist_chunk[pc], I.hist_next[pc]);
   }
   }
   const double tp1 = omp_get_wtime();
@@ -931,10 +903,8 @@ std::vector<std::pair<std::string, std::size_t>> World::memoryUse() const {
   const std::size_t particles = held(s.x) + held(s.q) + held(s.v) + held(s.L) + held(s.f) + held(s.tau) +
                                 held(s.inv_mass) + held(s.inv_inertia) + held(s.shape) + held(s.material) + held(s.mass) +
                                 held(s.bound_r) + held(s.hertz_r) + held(s.inertia_mean) + held(s.inertia) + held(s.fixed);
-  std::size_t pairs = held(I.pairs) + held(I.warm) + held(I.pair_out) + held(I.pair_contacts) + held(I.pair_worst) +
-                      held(I.apart) + held(I.adj_off) + held(I.adj) + held(I.hist_chunk) + held(I.hist_next);
-  for (const auto& c : I.hist_chunk) pairs += held(c);
-  for (const auto& c : I.hist_next) pairs += held(c);
+  const std::size_t pairs = held(I.pairs) + held(I.hist) + held(I.warm) + held(I.pair_out) + held(I.pair_contacts) +
+                            held(I.pair_worst) + held(I.apart) + held(I.adj_off) + held(I.adj);
   std::size_t walls = held(I.wall_worst) + held(I.wall_chunk) + held(I.wall_next);
   for (const auto& c : I.wall_chunk) walls += held(c);
   for (const auto& c : I.wall_next) walls += held(c);
@@ -1042,11 +1012,8 @@ void World::save(binio::Writer& w) const {
   // run state
   w.pod(dt_), w.pod(t_), w.pod(steps_), w.pod(rebuilds_);
   w.podVec(I.pairs);
-  std::uint64_t nhist = 0;
-  for (const auto& c : I.hist_chunk) nhist += c.size();
-  w.pod(nhist);
-  for (const auto& c : I.hist_chunk)
-    for (const auto& h : c) w.pod(h.k), w.pod(h.key), w.pod(h.touched), h.hist.save(w);
+  w.pod<std::uint64_t>(I.hist.size());
+  for (const auto& h : I.hist) w.pod(h.key), w.pod(h.touched), h.hist.save(w);
   w.vec3s(I.warm), w.vec3s(I.x_at_build);
   std::uint64_t nwall = 0;
   I.forEachWallSlot([&](const WallSlot&) { ++nwall; });
@@ -1154,38 +1121,9 @@ std::unique_ptr<World> World::load(binio::Reader& r, int threads) {
   r.section("run state");
   W->dt_ = r.pod<double>(), W->t_ = r.pod<double>(), W->steps_ = r.pod<long>(), W->rebuilds_ = r.pod<int>();
   Impl& I = *W->impl_;
-  // Contact histories: version 1's dense table (every sub-pair of every pair, empty ones keyed
-  // -1) becomes the records of the keyed slots; version 2 stores the records, each naming its pair.
-  std::vector<PairHist> hists;
-  bool hists_ok = true;
-  if (ver == 1) {
-    const auto v1 = r.podVec<PairV1>();
-    std::vector<PairHist> dense(r.count(32));
-    for (auto& h : dense) h.key = r.pod<int>(), h.touched = r.pod<bool>(), h.hist.load(r);
-    size_t need = 0;
-    for (const auto& p : v1) {
-      hists_ok = hists_ok && p.hist_off == static_cast<int>(need) && p.cap >= 0 && p.cap <= 9;
-      need += static_cast<size_t>(std::max(0, p.cap));
-    }
-    hists_ok = hists_ok && need == dense.size();
-    for (size_t k = 0; k < v1.size() && hists_ok; ++k) {
-      I.pairs.push_back({v1[k].i, v1[k].j});
-      for (int e = 0; e < v1[k].cap; ++e) {
-        PairHist h = dense[v1[k].hist_off + e];
-        if (h.key < 0) continue;
-        h.k = static_cast<int>(k);
-        hists.push_back(h);
-      }
-    }
-  } else {
-    I.pairs = r.podVec<Pair>();
-    hists.resize(r.count(57));
-    for (auto& h : hists) h.k = r.pod<int>(), h.key = r.pod<int>(), h.touched = r.pod<bool>(), h.hist.load(r);
-  }
-  for (size_t e = 0; e < hists.size() && hists_ok; ++e)
-    hists_ok = hists[e].k >= 0 && hists[e].k < static_cast<int>(I.pairs.size()) && hists[e].key >= 0 && hists[e].key < 9 &&
-               (e == 0 || hists[e - 1].k <= hists[e].k);
-  if (!hists_ok) r.fail("neighbour list or contact history is inconsistent (damaged file)");
+  I.pairs = r.podVec<Pair>();
+  I.hist.resize(r.count(32));
+  for (auto& h : I.hist) h.key = r.pod<int>(), h.touched = r.pod<bool>(), h.hist.load(r);
   I.warm = r.vec3s();
   I.x_at_build = r.vec3s();
   // Wall contacts, each checked against the walls and grains read above: in grain order, each
@@ -1239,13 +1177,14 @@ std::unique_ptr<World> World::load(binio::Reader& r, int threads) {
   W->max_overlap_frac_ = r.pod<double>();
   W->worst_particle_ = r.pod<int>();
   W->prepareTables();
+  size_t hist_need = 0;
   I.placeWalls(static_cast<int>(n), walls);
   bool ok = (I.warm.size() == I.pairs.size() || I.warm.empty()) && I.x_at_build.size() == n && W->dt_ > 0;
-  for (const auto& p : I.pairs) ok = ok && p.i >= 0 && p.j > p.i && p.j < static_cast<int>(n);
-  if (!ok) r.fail("neighbour list or contact history is inconsistent (damaged file)");
-  const size_t npc = (I.pairs.size() + Impl::kPairChunk - 1) / Impl::kPairChunk;
-  I.hist_chunk.assign(npc, {}), I.hist_next.assign(npc, {});
-  for (const auto& h : hists) I.hist_chunk[h.k / Impl::kPairChunk].push_back(h);
+  for (const auto& p : I.pairs) {
+    ok = ok && p.i >= 0 && p.j > p.i && p.j < static_cast<int>(n) && p.hist_off == static_cast<int>(hist_need);
+    hist_need += p.cap;
+  }
+  if (!ok || hist_need != I.hist.size()) r.fail("neighbour list or contact history is inconsistent (damaged file)");
   double rmax = 0;
   for (double b : W->s_.bound_r) rmax = std::max(rmax, b);
   I.skin = W->cfg_.skin_fraction * rmax;

@@ -1,11 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The world's contact histories across a change of storage: the dense tables of version 1 (a few
-// wall slots per grain, a slot per sub-pair of every listed pair, nearly all empty) became sparse
-// lists (version 2) on 2026-12-21. The golden data were written by the last dense build
-// (fixtures/make_world_v1_pile.cpp): a run of the same scene must reproduce its states and wall
-// loads bit for bit (they depend on every tangential spring, of pairs and of walls, carried across
-// neighbour-list rebuilds), and its checkpoint must still load and resume as it would have there.
-// Regenerate only on purpose, with that program and an older build.
+// The world's wall contacts across a change of storage: the dense table of version 1 (a few slots
+// per grain, nearly all empty) became a sparse list (version 2) on 2026-12-21. The golden data
+// were written by the last dense build (fixtures/make_world_v1_pile.cpp): a run of the same scene
+// must reproduce its states bit for bit, and its checkpoint must still load and resume as it
+// would have there. Regenerate only on purpose, with that program and an older build.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -71,7 +69,7 @@ std::unique_ptr<World> loadBytes(const std::string& bytes, const std::string& na
 
 }  // namespace
 
-TEST(ContactStore, SparseStoreReproducesTheDenseTableRunBitForBit) {
+TEST(WallContactStore, SparseStoreReproducesTheDenseTableRunBitForBit) {
   // Same contacts, same slot order, same sums: the states of the dense build at 30,000 and 35,000
   // steps, with the pile resting on every wall and on the ramp, and its wall loads at every step
   // in between.
@@ -84,7 +82,7 @@ TEST(ContactStore, SparseStoreReproducesTheDenseTableRunBitForBit) {
   EXPECT_EQ(hex(w->stateHash()), golden("hash_after_5000"));
 }
 
-TEST(ContactStore, VersionOneCheckpointResumesAsTheBuildThatWroteIt) {
+TEST(WallContactStore, VersionOneCheckpointResumesAsTheBuildThatWroteIt) {
   const std::string v1 = slurp(INTERLOCK_FIXTURE_DIR "/wall_pile_v1.ilck");
   ASSERT_EQ(v1.size(), std::stoul(golden("bytes")));
   for (int threads : {1, 2}) {
@@ -97,7 +95,7 @@ TEST(ContactStore, VersionOneCheckpointResumesAsTheBuildThatWroteIt) {
   }
 }
 
-TEST(ContactStore, VersionTwoCheckpointKeepsEveryWallContactAndItsHistory) {
+TEST(WallContactStore, VersionTwoCheckpointKeepsEveryWallContactAndItsHistory) {
   const std::string v1 = slurp(INTERLOCK_FIXTURE_DIR "/wall_pile_v1.ilck");
   auto a = loadBytes(v1, "wall_pile_v1.ilck", 1);
   binio::Writer wr;
@@ -116,7 +114,7 @@ TEST(ContactStore, VersionTwoCheckpointKeepsEveryWallContactAndItsHistory) {
   EXPECT_EQ(hex(b->stateHash()), golden("hash_after_5000"));
 }
 
-TEST(ContactStore, DamagedWallContactIsRejectedNamingTheFileAndTheCause) {
+TEST(WallContactStore, DamagedWallContactIsRejectedNamingTheFileAndTheCause) {
   // A version-2 record is owner (int), slot number (uint16), wall (int), sub-body (uint8),
   // touched (bool), normal, force, point (3 doubles each), history (6 doubles). Find the first
   // mesh contact's record by its point, then make it name a mesh that does not exist, or a grain

@@ -1016,7 +1016,7 @@ void World::save(binio::Writer& w) const {
   for (const auto& h : I.hist) w.pod(h.key), w.pod(h.touched), h.hist.save(w);
   w.vec3s(I.warm), w.vec3s(I.x_at_build);
   std::uint64_t nwall = 0;
-  I.forEachWallSlot([&](const WallSlot&) { ++nwall; });
+  for (const auto& c : I.wall_chunk) nwall += c.size();
   w.pod(nwall);
   I.forEachWallSlot([&](const WallSlot& e) {
     w.pod(e.owner), w.pod(e.idx), w.pod(e.wall), w.pod(e.sub_a), w.pod(e.touched);
@@ -1145,10 +1145,9 @@ std::unique_ptr<World> World::load(binio::Reader& r, int threads) {
     size_t need = 0;
     for (size_t i = 0; i < n; ++i) need += static_cast<size_t>(v1_slots_per_sub) * maxSub(W->refs_[shape[i]].kind);
     if (total != need) r.fail("wall contact table does not fit the grains (damaged file)");
-    size_t e = 0;
     for (size_t i = 0; i < n; ++i) {
       const int cap = v1_slots_per_sub * maxSub(W->refs_[shape[i]].kind);
-      for (int k = 0; k < cap; ++k, ++e) {
+      for (int k = 0; k < cap; ++k) {
         WallSlot s;
         s.wall = r.pod<int>();
         const int sub = r.pod<int>();

@@ -60,8 +60,13 @@ struct alignas(64) Hot {
   double hertz_r, bound_r;
   int material;
   ShapeKind kind;
+  // x finite and, for a tri-sphere, its three sub-centres: decided once per grain here (Eigen's
+  // allFinite, called six times per listed tri-sphere pair, was 4 % of a quick wheel step).
+  bool finite;
   double sphere_r;  // radius when kind == Sphere; the sub-spheres' radius when kind == TriSphere
 };
+
+inline bool finite3(const Vec3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
 
 Pose poseOf(const ParticleState& s, int i) {
   Pose X;
@@ -110,7 +115,9 @@ struct World::Impl {
   // step with the grains: no per-grain index). A chunk is one unit of the per-particle loop, so a
   // thread rebuilds its chunks' lists alone (into wall_next, then swapped): no shared growth, and
   // the lists' order, hence every sum over them, is independent of the thread count.
-  static constexpr int kWallChunk = 512;
+  // 128: a small bed still splits evenly between threads (the quick bed's 2,176 grains are 17
+  // chunks; at 512 they were 5, 3 for one thread and 2 for the other).
+  static constexpr int kWallChunk = 128;
   std::vector<std::vector<WallSlot>> wall_chunk, wall_next;
   std::vector<laws::PairParams> pp;  // material pair table
   std::vector<ChunkWorst> wall_worst;  // per wall chunk: the worst wall overlap, its grain and wall
@@ -431,13 +438,16 @@ void World::fillHot(int i) {
   h.material = s_.material[i];
   h.kind = refs_[s_.shape[i]].kind;
   h.sphere_r = 0.0;
+  h.finite = finite3(h.x);
   if (h.kind == ShapeKind::Sphere) {
     h.sphere_r = refs_[s_.shape[i]].as<Sphere>().radius_m;
   } else if (h.kind == ShapeKind::TriSphere) {
     const TriSphere& T = refs_[s_.shape[i]].as<TriSphere>();
     h.sphere_r = T.subRadius();
     const Pose X = poseOf(s_, i);
-    for (int k = 0; k < 3; ++k) impl_->sub_x[3 * static_cast<size_t>(i) + k] = X.toWorld(T.subCentre(k));
+    Vec3* sub = &impl_->sub_x[3 * static_cast<size_t>(i)];
+    for (int k = 0; k < 3; ++k) sub[k] = X.toWorld(T.subCentre(k));
+    h.finite = finite3(sub[0]) && finite3(sub[1]) && finite3(sub[2]);
   }
 }
 
@@ -475,7 +485,12 @@ void World::computeForces() {
 #pragma omp parallel num_threads(cfg_.threads)
   {
   Manifold m;  // one per thread, cleared per pair (not re-initialised: nine contacts' worth)
-#pragma omp for schedule(dynamic, 1)
+  // Static: each thread takes the same chunks every step, so a chunk's contact records stay in
+  // the cache of the core that wrote them. Dynamic scheduling moved them between cores each step:
+  // at 2 threads on the 2,176-grain quick wheel scene the work inside the pair loop grew 46 %
+  // (perf samples) and the step ran 1.36x (spheres), 1.16x (tri-spheres), 1.11x (polyhedra)
+  // slower (studies/bench/wheel_bench.sh, 2026-12-21). Which thread runs a chunk never changes a bit.
+#pragma omp for schedule(static)
   for (int pc = 0; pc < npc; ++pc) {
   Impl::ChunkWorst cw;
   const int k_end = std::min(np, (pc + 1) * Impl::kPairChunk);
@@ -499,7 +514,7 @@ void World::computeForces() {
       Contact c;
       c.sub_a = c.sub_b = c.feature_b = 0;
       if (analytic::sphereSphere(hi.sphere_r, hi.x, hj.sphere_r, hj.x, c)) m.push(c);
-      if (!hi.x.allFinite() || !hj.x.allFinite()) st = Status::NotFinite;
+      if (!hi.finite || !hj.finite) st = Status::NotFinite;
     } else if (hi.kind == ShapeKind::TriSphere && hj.kind == ShapeKind::TriSphere && cfg_.narrowphase.analytic) {
       // Tri-sphere pairs (most of a tri-sphere bed): the table's cell (contact/dispatch.cpp,
       // trisphereTrisphere) with the centres placed once per grain, and without the dispatch and
@@ -509,8 +524,7 @@ void World::computeForces() {
       const Vec3* xa = &I.sub_x[3 * static_cast<size_t>(p.i)];
       const Vec3* xb = &I.sub_x[3 * static_cast<size_t>(p.j)];
       const double reach = hi.bound_r + hj.bound_r;
-      if (!(xa[0].allFinite() && xa[1].allFinite() && xa[2].allFinite() && xb[0].allFinite() && xb[1].allFinite() &&
-            xb[2].allFinite()))
+      if (!(hi.finite && hj.finite))  // the six centres, as found once per grain (fillHot)
         st = Status::NotFinite;
       else if ((hj.x - hi.x).squaredNorm() <= reach * reach * (1 + 1e-9))
         analytic::trisphereTrisphere(hi.sphere_r, xa, hj.sphere_r, xb, m);
@@ -580,7 +594,8 @@ void World::computeForces() {
   long mesh_q = 0;
   const int nchunk = static_cast<int>(I.wall_chunk.size());
   I.wall_worst.assign(nchunk, {});
-#pragma omp parallel for schedule(dynamic, 1) num_threads(cfg_.threads) reduction(+ : mesh_s, mesh_q)
+  // Static, as the pair loop: a chunk's grains and wall contacts stay with one core.
+#pragma omp parallel for schedule(static) num_threads(cfg_.threads) reduction(+ : mesh_s, mesh_q)
   for (int chunk = 0; chunk < nchunk; ++chunk) {
   // This chunk's wall slots: read from the last step's list, written to the next one.
   const std::vector<WallSlot>& prev = I.wall_chunk[chunk];

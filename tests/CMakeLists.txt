@@ -25,7 +25,7 @@ interlock_test(test_wheel unit interlock_wheel unit/wheel/test_wong_reece.cpp un
 # in studies/), so their tests are studies' tests.
 interlock_test(test_studies unit interlock_studies unit/studies/test_measured.cpp unit/studies/test_diagnose.cpp
                unit/studies/test_results_json.cpp unit/studies/test_shipped_soils.cpp
-               unit/studies/test_realisations.cpp)
+               unit/studies/test_realisations.cpp unit/studies/test_farm.cpp)
 target_compile_definitions(test_studies PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 interlock_test(test_narrowphase_validation validation interlock_contact validation/test_narrowphase_scorecard.cpp)
 interlock_test(test_chung_ooi validation interlock_integrate validation/test_chung_ooi.cpp)

@@ -16,6 +16,7 @@
 ///   output: {dir, checkpoint_every_s, vtk_snapshots}
 ///   threads: 2                    # per case
 ///   jobs: 1                       # cases at once (processes; the bed uses jobs x threads)
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -42,6 +43,10 @@ struct WheelRunConfig {
   int threads = 2;
   int jobs = 1;                    ///< cases run at once as processes (each with `threads`); the bed uses all
   long stop_after_steps = 0;       ///< > 0: checkpoint and stop after this many wheel steps (split long runs; tests)
+  /// Not read from a file: when set, a running case asks it every 100 steps how many threads it
+  /// may use now, given `threads` (a farm hands the cores of workers that ran out of cases to the
+  /// cases still running). The results are the same bits at any thread count.
+  std::function<int(int)> threads_now;
 };
 
 /// Thrown when a run stops early on purpose (stop_after_steps): not an error, exit code 3.

@@ -83,7 +83,7 @@ void from_json(const json& j, World::Profile& p) { fieldsFromJson(j, p); }
 
 namespace interlock::studies {
 namespace {
-INTERLOCK_JSON_FIELDS(CaseResult, grains, steps, wall_s, cpu_s, peak_rss_mb)
+INTERLOCK_JSON_FIELDS(CaseResult, grains, steps, wall_s, cpu_s, peak_rss_mb, threads_max)
 INTERLOCK_JSON_FIELDS(SettleBenchResult, shape, particles, steps, threads, dt_s, setup_s, wall_s, particle_steps_per_s,
                       dense_particle_steps_per_s, contacts_per_particle, peak_rss_mb, state_hash)
 INTERLOCK_JSON_FIELDS(WheelBenchResult, shape, backend, grains, threads, slip, dt_s, warmup_s, warmup_steps, steps,

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "studies/run/wheel_study.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -128,7 +129,16 @@ CaseResult runWheelCase(const WheelRunConfig& c, const std::string& bed_path, do
   const double tstart = rig->world().time() - rig->progress() * rig->plannedTime();
   snap = static_cast<int>((rig->world().time() - tstart) / snap_every);
   const double prog0 = rig->progress();
+  int threads_max = rig->world().config().threads;
+  auto shareCores = [&] {
+    if (!c.threads_now) return;
+    const int t = c.threads_now(c.threads);
+    if (t != rig->world().config().threads) rig->world().setThreads(t);
+    threads_max = std::max(threads_max, t);
+  };
+  shareCores();
   while (rig->advance(100)) {
+    shareCores();
     const double el = t0.seconds();
     if ((rig->world().time() - tstart) >= (snap + 1) * snap_every) {
       ++snap;
@@ -163,6 +173,7 @@ CaseResult runWheelCase(const WheelRunConfig& c, const std::string& bed_path, do
   r.peak_rss_mb = util::peakRssMb();
   r.steps = rig->stepsTaken();
   r.grains = static_cast<int>(rig->world().state().size());
+  r.threads_max = threads_max;
   // Outputs.
   {
     std::ostringstream os;

@@ -19,6 +19,7 @@ struct CaseResult {
   double cpu_s = 0;  ///< CPU seconds of its process over this run of the case, all threads (0: not measured)
   long steps = 0;
   int grains = 0;
+  int threads_max = 0;  ///< the most threads it ran on (more than configured: given by the farm)
   std::string dir;
   bool reused = false;  ///< finished earlier (summary.json found) and skipped
 };

@@ -36,6 +36,15 @@ int Farm::threadsPerCase(int configured) const {
 
 namespace {
 
+/// The counters a local farm's workers share (in memory mapped before the fork).
+struct Shared {
+  std::atomic<int> next, done, failed;
+  std::atomic<int> running;  ///< workers still taking tasks (a worker leaves when none is left)
+};
+/// Set in a local farm's worker process only: its farm's counters, and how many workers it
+/// started with (the thread budget is theirs: jobs x a case's threads).
+const Shared* g_shared = nullptr;
+int g_jobs = 0;
 
 void progressLine(const std::string& what, int done, int n, const util::Stopwatch& t0) {
   const double el = t0.seconds();
@@ -72,16 +81,13 @@ class LocalFarm final : public Farm {
       }
       return failed;
     }
-    struct Shared {
-      std::atomic<int> next, done, failed;
-    };
     void* mem = mmap(nullptr, sizeof(Shared), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
     if (mem == MAP_FAILED) throw std::runtime_error("Farm: cannot map shared memory for the task counter");
     auto* sh = new (mem) Shared{};
-    sh->next = 0, sh->done = 0, sh->failed = 0;
+    const int nw = std::min(jobs_, n);
+    sh->next = 0, sh->done = 0, sh->failed = 0, sh->running = nw;
     std::fflush(stdout), std::fflush(stderr);
     std::cout.flush(), std::cerr.flush();
-    const int nw = std::min(jobs_, n);
     const pid_t parent = getpid();
     std::vector<pid_t> kids;
     for (int k = 0; k < nw; ++k) {
@@ -92,10 +98,13 @@ class LocalFarm final : public Farm {
         // folders its resumed run is about to use.
         prctl(PR_SET_PDEATHSIG, SIGKILL);
         if (getppid() != parent) _exit(1);  // the parent died before prctl took effect
+        g_shared = sh, g_jobs = jobs_;
         for (int i; (i = sh->next.fetch_add(1)) < n;) {
           if (!guarded(task, i, what)) sh->failed.fetch_add(1);
           progressLine(what, sh->done.fetch_add(1) + 1, n, t0);
         }
+        // No task left for this worker: its cores go to the cases still running.
+        sh->running.fetch_sub(1);
         std::cout.flush(), std::cerr.flush();
         std::fflush(nullptr);
         _exit(0);  // not exit(): the parent's atexit handlers and static destructors are not ours to run
@@ -190,6 +199,13 @@ int launcherSize() {
 }
 
 }  // namespace
+
+int farmThreadsNow(int base) {
+  base = std::max(1, base);
+  if (!g_shared) return base;
+  const int running = std::max(1, g_shared->running.load(std::memory_order_relaxed));
+  return std::max(base, g_jobs * base / running);
+}
 
 bool farmHasMpi() {
 #ifdef INTERLOCK_HAVE_MPI

@@ -33,6 +33,14 @@ class Farm {
   static std::unique_ptr<Farm> make(int jobs);
 };
 
+/// OpenMP threads a running case may use now. In a local farm's worker process: `base` (the
+/// case's configured threads), or, once other workers have run out of tasks, the threads they
+/// no longer use shared among the workers still running (jobs x base / running, rounded down),
+/// so the last cases of a sweep do not leave cores idle. Anywhere else (one job in this process,
+/// MPI ranks, not in a farm): `base`. A case may change its thread count between steps: results
+/// are the same bits at any thread count (integrate/world.hpp).
+int farmThreadsNow(int base);
+
 /// True when this build has MPI.
 bool farmHasMpi();
 

@@ -422,7 +422,9 @@ std::vector<VariantResult> runPlan(const SweepPlan& plan, Farm& farm) {
         try {
           waitForBed(v, label);
           if (!fs::exists(v.cfg.bed_file)) throw std::runtime_error("its bed " + v.cfg.bed_file + " is missing");
-          const CaseResult r = runWheelCase(v.cfg, v.cfg.bed_file, k.slip, k.omega, k.dir, true, label);
+          WheelRunConfig cfg = v.cfg;
+          cfg.threads_now = farmThreadsNow;  // the cores of workers with no case left
+          const CaseResult r = runWheelCase(cfg, cfg.bed_file, k.slip, k.omega, k.dir, true, label);
           fs::remove(k.dir + "/error.txt");
           std::fprintf(stderr, "%s DP %.2f +- %.2f N, sinkage %.2f mm, %s in %s\n", label, r.summary.dp_N,
                        r.summary.dp_se_N, 1e3 * r.summary.sinkage_m, r.summary.steady ? "steady" : "NOT steady",

@@ -21,6 +21,8 @@ int runWheelSweepJobs(const WheelRunConfig& c, bool resume) {
       throw std::runtime_error("interlock wheel: the bed could not be prepared (see the message above)");
   }
   const std::string bed_path = bedPath(c);  // what the worker's ensureBed returned
+  WheelRunConfig cc = c;
+  cc.threads_now = farmThreadsNow;  // the last cases get the cores of workers with none left
   const auto cases = wheelCases(c);
   if (farm->root())
     std::cerr << "interlock wheel: " << cases.size() << " cases on " << farm->describe() << ", " << c.threads
@@ -35,7 +37,7 @@ int runWheelSweepJobs(const WheelRunConfig& c, bool resume) {
           std::cerr << kc.label << " finished earlier: " << kc.dir << "/summary.json\n";
           return true;
         }
-        const CaseResult r = runWheelCase(c, bed_path, kc.slip, kc.omega, kc.dir, resume, kc.label);
+        const CaseResult r = runWheelCase(cc, bed_path, kc.slip, kc.omega, kc.dir, resume, kc.label);
         std::cerr << kc.label << " done in " << util::timeText(r.wall_s) << "\n";
         return true;
       },

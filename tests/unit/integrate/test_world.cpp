@@ -378,8 +378,8 @@ TEST(World, PolyhedronPairsKeptApartByTheGapCacheStillMeetWhenMovedOrDrifting) {
 }
 
 // The polyhedron caches (the gap per pair, the travel per grain) are not checkpointed: a pile of
-// angular grains resumed from a checkpoint, or stepped on another number of threads, must still
-// reach the uninterrupted run's state bit for bit.
+// angular grains resumed from a checkpoint, or stepped on another number of threads (from the
+// start or changed between steps), must still reach the uninterrupted run's state bit for bit.
 TEST(World, AngularPileResumedOrThreadedMatchesTheUninterruptedRunBitForBit) {
   auto build = [](int threads) {
     WorldConfig cfg;
@@ -440,5 +440,12 @@ TEST(World, AngularPileResumedOrThreadedMatchesTheUninterruptedRunBitForBit) {
   auto two = build(2);
   two->step(16000);
   EXPECT_EQ(two->stateHash(), straight);
+  // The thread count changed between steps (as a sweep's farm does for its last cases).
+  auto alternating = build(1);
+  for (int block = 0; block < 16; ++block) {
+    alternating->setThreads(1 + block % 2);
+    alternating->step(1000);
+  }
+  EXPECT_EQ(alternating->stateHash(), straight);
   EXPECT_GT(settled_contacts, 1.0) << "the pile must be in contact for this to test anything";
 }

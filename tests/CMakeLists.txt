@@ -17,7 +17,7 @@ interlock_test(test_contact unit interlock_contact unit/contact/test_pair_table.
                unit/contact/test_mesh.cpp unit/contact/test_laws.cpp unit/contact/test_interaction.cpp
                unit/contact/test_ellipsoid_contact.cpp unit/contact/test_sat_pruned.cpp)
 target_compile_definitions(test_contact PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-interlock_test(test_integrate unit interlock_integrate unit/integrate/test_world.cpp)
+interlock_test(test_integrate unit interlock_integrate unit/integrate/test_world.cpp unit/integrate/test_rotation.cpp)
 interlock_test(test_bed unit interlock_bed unit/bed/test_bed.cpp)
 interlock_test(test_triaxial unit interlock_bed unit/bed/test_triaxial.cpp)
 interlock_test(test_wheel unit interlock_wheel unit/wheel/test_wong_reece.cpp unit/wheel/test_rig.cpp unit/wheel/test_series_stats.cpp)

@@ -488,8 +488,9 @@ void World::computeForces() {
   // Static: each thread takes the same chunks every step, so a chunk's contact records stay in
   // the cache of the core that wrote them. Dynamic scheduling moved them between cores each step:
   // at 2 threads on the 2,176-grain quick wheel scene the work inside the pair loop grew 46 %
-  // (perf samples) and the step ran 1.36x (spheres), 1.16x (tri-spheres), 1.11x (polyhedra)
-  // slower (studies/bench/wheel_bench.sh, 2026-12-21). Which thread runs a chunk never changes a bit.
+  // (perf samples), and the static schedules (with the 128-grain wall chunks and the finiteness
+  // flag) made the step 1.39x (spheres), 1.23x (tri-spheres), 1.07x (polyhedra) faster
+  // (docs/engine.md, "Threads"). Which thread runs a chunk never changes a bit.
 #pragma omp for schedule(static)
   for (int pc = 0; pc < npc; ++pc) {
   Impl::ChunkWorst cw;

@@ -41,7 +41,7 @@ void expectSame(const Summary& a, const Summary& b) {
 TEST(ResultsJson, ACaseSummaryReadsBackToTheSameStruct) {
   studies::CaseResult r;
   r.summary = filledSummary();
-  r.grains = 1234, r.steps = 56789, r.wall_s = 12.5, r.peak_rss_mb = 99.5;
+  r.grains = 1234, r.steps = 56789, r.wall_s = 12.5, r.peak_rss_mb = 99.5, r.cpu_s = 20.25, r.threads_max = 2;
   const json j = r;
   // Every Summary member is in the file under its own name (the window as one interval).
   EXPECT_EQ(j.at("dp_N").get<double>(), r.summary.dp_N);
@@ -53,6 +53,8 @@ TEST(ResultsJson, ACaseSummaryReadsBackToTheSameStruct) {
   EXPECT_EQ(back.steps, r.steps);
   EXPECT_EQ(back.wall_s, r.wall_s);
   EXPECT_EQ(back.peak_rss_mb, r.peak_rss_mb);
+  EXPECT_EQ(back.cpu_s, r.cpu_s);
+  EXPECT_EQ(back.threads_max, r.threads_max);
   EXPECT_EQ(back.slip, r.summary.slip);
   EXPECT_EQ(back.omega_rad_s, r.summary.omega_rad_s);
 }

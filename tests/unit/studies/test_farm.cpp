@@ -22,9 +22,7 @@ struct Seen {
 Seen* sharedSeen() {
   void* mem = mmap(nullptr, sizeof(Seen), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
   EXPECT_NE(mem, MAP_FAILED);
-  auto* s = new (mem) Seen{};
-  for (int i = 0; i < 4; ++i) s->first[i] = 0, s->last[i] = 0;
-  return s;
+  return new (mem) Seen{};  // value-initialised: every counter 0
 }
 
 /// Polls farmThreadsNow(base) for up to 20 s until it returns `want`; the last value seen.

@@ -26,6 +26,7 @@ SettleBenchResult runSettleBench(const scenes::SettleBoxParams& p, int steps) {
   w->step(0);  // build neighbours and initial forces outside the timed loop
   r.setup_s = std::chrono::duration<double>(clk::now() - t0).count();
   const int dense = steps / 5;
+  const int rebuilds0 = w->neighbourRebuilds();
   const auto t1 = clk::now();
   w->step(steps - dense);
   const auto t2 = clk::now();
@@ -39,6 +40,7 @@ SettleBenchResult runSettleBench(const scenes::SettleBoxParams& p, int steps) {
   r.peak_rss_mb = util::peakRssMb();
   for (const auto& [part, bytes] : w->memoryUse()) r.bytes_per_particle.emplace_back(part, bytes / n);
   r.pairs_per_particle = w->listedPairs() / n;
+  r.neighbour_rebuilds = w->neighbourRebuilds() - rebuilds0;
   r.particles = static_cast<int>(n);
   r.steps = steps;
   r.threads = p.world.threads;

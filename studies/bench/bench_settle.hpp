@@ -13,6 +13,7 @@ struct SettleBenchResult {
   double dense_particle_steps_per_s = 0;  ///< over the last fifth of the steps (settled bed)
   double setup_s = 0, dt_s = 0;
   int particles = 0, steps = 0, threads = 0;
+  int neighbour_rebuilds = 0;  ///< neighbour-list builds during the timed steps
   std::string shape;
   std::string state_hash;  ///< World::stateHash() after the last step, hex
   World::Profile profile;

@@ -13,7 +13,8 @@
 #
 # Prints one row per build and step count: peak RSS [MB], bytes per sphere (median of the runs),
 # the particle-step rate (median), the state_hash (equal: the same bits), and the new build's
-# World::memoryUse() breakdown [B per sphere] where it prints one.
+# World::memoryUse() breakdown [B per sphere] where it prints one; then the medians of each phase's
+# wall seconds (World::Profile) and the neighbour-list builds.
 set -euo pipefail
 OLD=${1:?usage: memory_bench.sh OLD_BINARY NEW_BINARY [PARTICLES] [STEPS] [RUNS] [THREADS]}
 NEW=${2:?usage: memory_bench.sh OLD_BINARY NEW_BINARY [PARTICLES] [STEPS] [RUNS] [THREADS]}
@@ -52,4 +53,11 @@ for s in sorted({r['steps'] for r in rows}):
         bd = rr[-1].get('bytes_per_particle')
         bds = ' '.join(f"{k} {v:.0f}" for k, v in bd.items()) if bd else '-'
         print(f"{s:>6} {b:>5} {mb:8.1f} {mb * 1048576 / n:9.0f} {rate:10.3g} {'/'.join(hashes):>17}  {bds}")
+print("where the time went, wall seconds per phase (median of the runs; rebuilds: neighbour-list builds):")
+for s in sorted({r['steps'] for r in rows}):
+    for b in ('old', 'new'):
+        rr = [r['result'] for r in rows if r['steps'] == s and r['build'] == b]
+        ph = {k: statistics.median(x['profile_s'][k] for x in rr) for k in ('pairs', 'particles', 'integrate', 'neighbours', 'serial')}
+        reb = '/'.join(sorted({str(x['neighbour_rebuilds']) for x in rr if 'neighbour_rebuilds' in x})) or '-'
+        print(f"{s:>6} {b:>5} " + ' '.join(f"{k} {v:.2f}" for k, v in ph.items()) + f"  rebuilds {reb}")
 PY

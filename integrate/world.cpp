@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <new>
 #include <sstream>
 
 #include "contact/analytic.hpp"
@@ -53,18 +54,25 @@ struct Pair {
 };
 
 // What the pair loop reads of a particle, packed into one record (two cache lines) and rebuilt
-// each force evaluation: the SoA arrays would cost a cache line each per neighbour visit.
+// each force evaluation: the SoA arrays would cost a cache line each per neighbour visit. The
+// first line holds what decides whether a pair touches (position, radii, kind, finiteness), the
+// second what only a touching pair reads (velocities, mass, inertia): most listed pairs in a
+// sphere bed do not touch (the skin), and each of those used to cost both lines of its second
+// grain, whose kind sat in the second.
 struct alignas(64) Hot {
-  Vec3 x, v, w;     // position, velocity, angular velocity (world)
-  double m, I;      // mass, mean principal inertia
-  double hertz_r, bound_r;
-  int material;
+  Vec3 x;           // position (world) [m]
+  double sphere_r;  // radius when kind == Sphere; the sub-spheres' radius when kind == TriSphere
+  double bound_r, hertz_r;
   ShapeKind kind;
+  int material;
   // x finite and, for a tri-sphere, its three sub-centres: decided once per grain here (Eigen's
   // allFinite, called six times per listed tri-sphere pair, was 4 % of a quick wheel step).
   bool finite;
-  double sphere_r;  // radius when kind == Sphere; the sub-spheres' radius when kind == TriSphere
+  alignas(64) Vec3 v;  // velocity (world) [m/s]
+  Vec3 w;              // angular velocity (world) [rad/s]
+  double m, I;         // mass, mean principal inertia
 };
+static_assert(sizeof(Hot) == 128, "Hot: two cache lines");
 
 inline bool finite3(const Vec3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
 
@@ -76,14 +84,102 @@ Pose poseOf(const ParticleState& s, int i) {
 }
 }  // namespace
 
+namespace {
+// A raw, cache-line aligned block whose pages stay mapped from one neighbour-list build to the
+// next. The list's arrays used to be allocated afresh at every build; each build then touched
+// ~10 MB of new pages for 20,000 spheres, and the page faults were half of its time (a build took
+// ~27 ms; with glibc keeping freed blocks mapped, 11 ms, but the heap's holes raised peak memory).
+// Growing does not keep the contents: only a region whose contents are dead is ever grown.
+class Region {
+ public:
+  Region() = default;
+  Region(const Region&) = delete;
+  Region& operator=(const Region&) = delete;
+  ~Region() { release(); }
+  std::byte* room(size_t bytes) {
+    if (bytes > cap_) {
+      release();
+      // An eighth more than asked: a settling bed's list grows a little at most builds. Pages
+      // not yet written are not resident, so the margin costs address space, not memory.
+      cap_ = bytes + bytes / 8 + 4096;
+      p_ = static_cast<std::byte*>(::operator new(cap_, std::align_val_t(64)));
+    }
+    return p_;
+  }
+  size_t capacity() const { return cap_; }
+  void swap(Region& o) noexcept { std::swap(p_, o.p_), std::swap(cap_, o.cap_); }
+
+ private:
+  void release() {
+    if (p_) ::operator delete(p_, std::align_val_t(64));
+    p_ = nullptr, cap_ = 0;
+  }
+  std::byte* p_ = nullptr;
+  size_t cap_ = 0;
+};
+
+// n values of T inside a Region (the region owns the memory).
+template <class T>
+struct Span {
+  T* p = nullptr;
+  size_t n = 0;
+  size_t size() const { return n; }
+  bool empty() const { return n == 0; }
+  T* data() const { return p; }
+  T& operator[](size_t k) const { return p[k]; }
+  T* begin() const { return p; }
+  T* end() const { return p + n; }
+};
+
+constexpr size_t alignUp(size_t b) { return (b + 63) / 64 * 64; }
+// Bytes of a list region for np pairs with nslots history slots: pairs, histories, contact counts.
+constexpr size_t listBytes(size_t np, size_t nslots) {
+  return alignUp(np * sizeof(Pair)) + alignUp(nslots * sizeof(HistSlot)) + alignUp(np * sizeof(int));
+}
+// Bytes of a force region for np pairs: each pair's wrench, and the per-grain lists (two entries a pair).
+constexpr size_t forceBytes(size_t np) { return alignUp(np * sizeof(interaction::Wrench)) + alignUp(2 * np * sizeof(int)); }
+}  // namespace
+
 struct World::Impl {
-  std::vector<Pair> pairs;
-  std::vector<HistSlot> hist;
+  // The pair arrays, in two regions that trade roles at each neighbour-list build. The list
+  // region holds the pairs (sorted by (i, j)), their history slots and contact counts; the force
+  // region each pair's last wrench and the per-grain pair lists. A build writes the new list into
+  // the force region, whose contents it does not need, carrying histories over from the list
+  // region; the old list's region then holds the new forces. No memory is allocated once the
+  // list has stopped growing, and the two regions hold what the old list and the new one held
+  // side by side at a build.
+  Region list_mem, force_mem;
+  Span<Pair> pairs;
+  Span<HistSlot> hist;
+  Span<int> pair_contacts;
+  Span<interaction::Wrench> pair_out;
+  Span<int> adj;  // per particle: its pairs, 2 * pair + (0: as i, 1: as j), in pair order (adj_off)
+  std::vector<int> adj_off;
+  // The list region's arrays for np pairs and nslots slots, laid out in `R` (not constructed).
+  static void carveList(Region& R, size_t np, size_t nslots, Span<Pair>& P, Span<HistSlot>& H, Span<int>& C) {
+    std::byte* b = R.room(listBytes(np, nslots));
+    P = {reinterpret_cast<Pair*>(b), np};
+    b += alignUp(np * sizeof(Pair));
+    H = {reinterpret_cast<HistSlot*>(b), nslots};
+    b += alignUp(nslots * sizeof(HistSlot));
+    C = {reinterpret_cast<int*>(b), np};
+  }
+  // The force region's arrays for the current list, the wrenches zero (a checkpoint writes every
+  // one, touching or not) and the per-grain lists built.
+  void carveForces(int n, int threads) {
+    const size_t np = pairs.size();
+    std::byte* b = force_mem.room(forceBytes(np));
+    pair_out = {reinterpret_cast<interaction::Wrench*>(b), np};
+    adj = {reinterpret_cast<int*>(b + alignUp(np * sizeof(interaction::Wrench))), 2 * np};
+    interaction::Wrench* W = pair_out.data();
+    const long long m = static_cast<long long>(np);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (long long k = 0; k < m; ++k) new (W + k) interaction::Wrench();
+    buildAdjacency(n);
+  }
   // Per listed pair, the narrowphase's warm-start direction (GJK, SAT). Empty in worlds whose
   // pairs all go through analytic cells (spheres and tri-spheres), which never read it: 24 B a pair.
   std::vector<Vec3> warm;
-  std::vector<interaction::Wrench> pair_out;
-  std::vector<int> pair_contacts;
   // The guard's worst overlap, as a fraction of the grain size, per chunk of kPairChunk listed
   // pairs (the pair loop's unit of work): the largest and the first pair holding it. A per-pair
   // array cost 8 B a pair for a value read once per step.
@@ -108,7 +204,6 @@ struct World::Impl {
   std::vector<Quat> q_end;
   bool track_travel = false;
   size_t tracked_n = static_cast<size_t>(-1);  // the grain count track_travel was decided for
-  std::vector<int> adj_off, adj;  // per particle: its pairs, 2 * pair + (0: as i, 1: as j), in pair order
   double skin = 0;
   // Wall contacts, per chunk of kWallChunk consecutive grains: the chunk's grains' slots in grain
   // order, each grain's in slot-number order (a grain's are found by walking its chunk's list in
@@ -151,7 +246,6 @@ struct World::Impl {
     adj_off.assign(n + 1, 0);
     for (const auto& p : pairs) ++adj_off[p.i + 1], ++adj_off[p.j + 1];
     for (int i = 0; i < n; ++i) adj_off[i + 1] += adj_off[i];
-    adj.resize(adj_off[n]);
     std::vector<int> fill(adj_off.begin(), adj_off.end() - 1);
     for (int k = 0; k < static_cast<int>(pairs.size()); ++k) {
       adj[fill[pairs[k].i]++] = 2 * k;
@@ -315,17 +409,27 @@ void World::setMaterial(int idx, const laws::Material& m) {
 void World::rebuildNeighbours() {
   Impl& I = *impl_;
   const int n = static_cast<int>(s_.size());
-  // What the new list does not carry over goes first: the old list's forces, per-grain pair
-  // lists and gap certificates (80 B a sphere pair) would otherwise sit beside the new list's
-  // arrays at the rebuild's peak.
-  I.pair_out = {}, I.adj = {}, I.apart = {};
+  // The polyhedron gap certificates are per pair of the old list and not carried: free them first.
+  I.apart = {};
   double rmax = 0;
   for (double r : s_.bound_r) rmax = std::max(rmax, r);
   I.skin = cfg_.skin_fraction * rmax;
   const double h = 2 * rmax + I.skin;
   Vec3 lo = Vec3::Constant(kInf), hi = -lo;
   for (const auto& x : s_.x) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
-  std::vector<Pair> pairs;
+  const Span<Pair> old_pairs = I.pairs;
+  const Span<HistSlot> old_hist = I.hist;
+  const Span<int> old_contacts = I.pair_contacts;
+  const bool warm_on = needsWarm();
+  std::vector<Vec3> warm;
+  // History slots a pair of grains i and j needs: one per pair of their sub-bodies.
+  auto capOf = [&](int i, int j) { return maxSub(refs_[s_.shape[i]].kind) * maxSub(refs_[s_.shape[j]].kind); };
+  // The new list goes into the force region: its wrenches and per-grain lists are rebuilt below
+  // anyway. Until it is laid out, the old list (in the list region) is all that is read.
+  Span<Pair> pairs;
+  Span<HistSlot> hist;
+  Span<int> contacts;  // carried too: the pair loop reads it as "has history"
+  if (n <= 1) Impl::carveList(I.force_mem, 0, 0, pairs, hist, contacts);
   if (n > 1) {
     // Cell grid; if particles are spread far apart, coarsen so the grid stays O(N).
     double cell = h;
@@ -335,87 +439,115 @@ void World::rebuildNeighbours() {
       if (static_cast<double>(dims.prod()) <= 8.0 * n + 64) break;
       cell *= 1.5;
     }
-    auto cellOf = [&](const Vec3& x) {
-      Eigen::Array3i c = ((x - lo) / cell).array().floor().cast<int>();
-      c = c.max(0).min(dims - 1);
-      return c;
-    };
-    auto lin = [&](const Eigen::Array3i& c) { return (c.z() * dims.y() + c.y()) * dims.x() + c.x(); };
+    const int nx = dims.x(), ny = dims.y(), nz = dims.z();
     const int ncell = dims.prod();
-    std::vector<int> start(ncell + 1, 0), order(n), cid(n);
-    for (int i = 0; i < n; ++i) ++start[(cid[i] = lin(cellOf(s_.x[i]))) + 1];
+    // Each grain's cell, as (x, y, z) and linear (x fastest). The clamp keeps a grain whose
+    // coordinate rounds onto the upper face inside the grid.
+    std::vector<Eigen::Array3i> cxyz(n);
+    std::vector<int> start(ncell + 1, 0);
+#pragma omp parallel for schedule(static) num_threads(cfg_.threads)
+    for (int i = 0; i < n; ++i) cxyz[i] = (((s_.x[i] - lo) / cell).array().floor().cast<int>()).max(0).min(dims - 1);
+    auto lin = [&](int x, int y, int z) { return (z * ny + y) * nx + x; };
+    for (int i = 0; i < n; ++i) ++start[lin(cxyz[i].x(), cxyz[i].y(), cxyz[i].z()) + 1];
     for (int c = 0; c < ncell; ++c) start[c + 1] += start[c];
+    // The grains again in cell order (ascending index within a cell), each with what the
+    // distance test reads, in one 32 B record: a row of three cells along x is then one run of
+    // consecutive records. Reading x and bound_r through an index array (the list's first form)
+    // cost a cache line per candidate.
+    struct Cand {
+      double x, y, z, r;
+      int idx;
+    };
+    std::vector<Cand> sorted(n);
     {
       std::vector<int> fill(start.begin(), start.end() - 1);
-      for (int i = 0; i < n; ++i) order[fill[cid[i]]++] = i;  // ascending i within a cell
+      for (int i = 0; i < n; ++i) {
+        const Vec3& x = s_.x[i];
+        sorted[fill[lin(cxyz[i].x(), cxyz[i].y(), cxyz[i].z())]++] = {x.x(), x.y(), x.z(), s_.bound_r[i], i};
+      }
     }
-    // Two passes over particles (count, then fill) give every particle its own pair range.
+    // One pass: each thread lists the pairs (i, j > i) of its own contiguous range of i into its
+    // own buffer, then writes them to their place, with their history offsets, and carries over
+    // their histories. Every i gets its pairs sorted by j, so the list is the same, in the same
+    // order, at any thread count; each pair's slots are copied or cleared whoever does it.
     std::vector<int> cnt(n + 1, 0);
-    auto visit = [&](int i, auto&& emit) {
-      const Eigen::Array3i c = cellOf(s_.x[i]);
-      for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            const Eigen::Array3i d = c + Eigen::Array3i(dx, dy, dz);
-            if ((d < 0).any() || (d >= dims).any()) continue;
-            const int cc = lin(d);
-            for (int k = start[cc]; k < start[cc + 1]; ++k) {
-              const int j = order[k];
-              if (j <= i) continue;
-              const double rr = s_.bound_r[i] + s_.bound_r[j] + I.skin;
-              if ((s_.x[j] - s_.x[i]).squaredNorm() < rr * rr) emit(j);
+    const int nthreads = std::max(1, std::min(cfg_.threads, n));
+    std::vector<long long> slots_of(nthreads + 1, 0);  // history slots of each thread's pairs, then offsets
+    const double skin = I.skin;
+#pragma omp parallel num_threads(nthreads)
+    {
+      const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+      const int i0 = static_cast<int>(static_cast<long long>(n) * t / nt);
+      const int i1 = static_cast<int>(static_cast<long long>(n) * (t + 1) / nt);
+      std::vector<int> js;
+      js.reserve(static_cast<size_t>(8) * (i1 - i0));
+      long long my_slots = 0;
+      for (int i = i0; i < i1; ++i) {
+        const size_t first = js.size();
+        const Vec3& xi = s_.x[i];
+        const double ri = s_.bound_r[i] + skin;
+        const Eigen::Array3i& c = cxyz[i];
+        const int x0 = std::max(c.x() - 1, 0), x1 = std::min(c.x() + 1, nx - 1);
+        for (int z = std::max(c.z() - 1, 0); z <= std::min(c.z() + 1, nz - 1); ++z)
+          for (int y = std::max(c.y() - 1, 0); y <= std::min(c.y() + 1, ny - 1); ++y) {
+            const int k_end = start[lin(x1, y, z) + 1];
+            for (int k = start[lin(x0, y, z)]; k < k_end; ++k) {
+              const Cand& q = sorted[k];
+              if (q.idx <= i) continue;
+              const double dx = q.x - xi.x(), dy = q.y - xi.y(), dz = q.z - xi.z();
+              const double rr = ri + q.r;
+              // The same expression as Eigen's squaredNorm (x, y, z summed left to right) and
+              // the same radius sum, so the list is the one the first form built.
+              if (dx * dx + dy * dy + dz * dz < rr * rr) js.push_back(q.idx);
             }
           }
-    };
-#pragma omp parallel for schedule(static) num_threads(cfg_.threads)
-    for (int i = 0; i < n; ++i) {
-      int k = 0;
-      visit(i, [&](int) { ++k; });
-      cnt[i + 1] = k;
-    }
-    for (int i = 0; i < n; ++i) cnt[i + 1] += cnt[i];
-    pairs.resize(cnt[n]);
-#pragma omp parallel for schedule(static) num_threads(cfg_.threads)
-    for (int i = 0; i < n; ++i) {
-      int k = cnt[i];
-      visit(i, [&](int j) { pairs[k++] = {i, j, 0, 0}; });
-      std::sort(pairs.begin() + cnt[i], pairs.begin() + cnt[i + 1],
-                [](const Pair& a, const Pair& b) { return a.j < b.j; });
-    }
-  }
-  // History pool, and carry-over from the previous list (both sorted by (i, j)).
-  std::vector<HistSlot> hist;
-  std::vector<Vec3> warm(needsWarm() ? pairs.size() : 0, Vec3::Zero());
-  std::vector<int> contacts(pairs.size(), 0);  // carried too: the pair loop reads it as "has history"
-  int off = 0;
-  for (auto& p : pairs) {
-    p.hist_off = off;
-    p.cap = maxSub(refs_[s_.shape[p.i]].kind) * maxSub(refs_[s_.shape[p.j]].kind);
-    off += p.cap;
-  }
-  hist.resize(off);
-  size_t o = 0;
-  for (size_t k = 0; k < pairs.size(); ++k) {
-    const Pair& p = pairs[k];
-    while (o < I.pairs.size() &&
-           (I.pairs[o].i < p.i || (I.pairs[o].i == p.i && I.pairs[o].j < p.j)))
-      ++o;
-    if (o < I.pairs.size() && I.pairs[o].i == p.i && I.pairs[o].j == p.j) {
-      std::copy_n(I.hist.begin() + I.pairs[o].hist_off, p.cap, hist.begin() + p.hist_off);
-      if (!warm.empty() && !I.warm.empty()) warm[k] = I.warm[o];
-      contacts[k] = I.pair_contacts[o];
+        std::sort(js.begin() + first, js.end());
+        for (size_t e = first; e < js.size(); ++e) my_slots += capOf(i, js[e]);
+        cnt[i + 1] = static_cast<int>(js.size() - first);
+      }
+      slots_of[t + 1] = my_slots;
+#pragma omp barrier
+#pragma omp single
+      {
+        for (int i = 0; i < n; ++i) cnt[i + 1] += cnt[i];
+        for (int u = 0; u < nt; ++u) slots_of[u + 1] += slots_of[u];
+        Impl::carveList(I.force_mem, cnt[n], static_cast<size_t>(slots_of[nt]), pairs, hist, contacts);
+        warm.assign(warm_on ? pairs.size() : 0, Vec3::Zero());
+      }
+      // This thread's pairs, and where the old list's pairs of its first grain begin (both lists
+      // are sorted by (i, j)).
+      const int k0 = cnt[i0];
+      size_t o = std::lower_bound(old_pairs.begin(), old_pairs.end(), i0, [](const Pair& p, int i) { return p.i < i; }) -
+                 old_pairs.begin();
+      int off = static_cast<int>(slots_of[t]);
+      for (int i = i0; i < i1; ++i)
+        for (int k = cnt[i]; k < cnt[i + 1]; ++k) {
+          Pair& p = pairs[k];
+          p.i = i, p.j = js[k - k0], p.hist_off = off, p.cap = capOf(i, p.j);
+          off += p.cap;
+          while (o < old_pairs.size() && (old_pairs[o].i < p.i || (old_pairs[o].i == p.i && old_pairs[o].j < p.j))) ++o;
+          HistSlot* dst = hist.data() + p.hist_off;
+          if (o < old_pairs.size() && old_pairs[o].i == p.i && old_pairs[o].j == p.j) {
+            std::uninitialized_copy_n(old_hist.data() + old_pairs[o].hist_off, p.cap, dst);
+            if (!warm.empty() && !I.warm.empty()) warm[k] = I.warm[o];
+            contacts[k] = old_contacts[o];
+          } else {
+            std::uninitialized_value_construct_n(dst, p.cap);
+            contacts[k] = 0;
+          }
+        }
     }
   }
-  I.pairs = std::move(pairs);
-  I.hist = std::move(hist);
+  // The new list now lives in what was the force region: the regions trade roles, and the old
+  // list's memory takes the new wrenches and per-grain lists.
+  I.list_mem.swap(I.force_mem);
+  I.pairs = pairs, I.hist = hist, I.pair_contacts = contacts;
   I.warm = std::move(warm);
-  I.pair_out.assign(I.pairs.size(), {});
-  I.pair_contacts = std::move(contacts);
   if (I.track_travel) I.apart.assign(I.pairs.size(), -kInf);
   I.x_at_build = s_.x;
   // Per-particle pair lists in pair order: the force sum then runs in parallel over particles
   // and still adds each particle's terms in one fixed order (bit-identical at any thread count).
-  I.buildAdjacency(n);
+  I.carveForces(n, cfg_.threads);
   ++rebuilds_;
 }
 
@@ -890,6 +1022,13 @@ double World::contactsPerParticle() const {
 
 std::size_t World::listedPairs() const { return impl_->pairs.size(); }
 
+std::vector<std::pair<int, int>> World::neighbourPairs() const {
+  std::vector<std::pair<int, int>> out;
+  out.reserve(impl_->pairs.size());
+  for (const Pair& p : impl_->pairs) out.emplace_back(p.i, p.j);
+  return out;
+}
+
 std::uint64_t World::stateHash() const {
   std::uint64_t h = 1469598103934665603ull;
   auto mix = [&](const void* p, size_t nbytes) {
@@ -919,8 +1058,8 @@ std::vector<std::pair<std::string, std::size_t>> World::memoryUse() const {
   const std::size_t particles = held(s.x) + held(s.q) + held(s.v) + held(s.L) + held(s.f) + held(s.tau) +
                                 held(s.inv_mass) + held(s.inv_inertia) + held(s.shape) + held(s.material) + held(s.mass) +
                                 held(s.bound_r) + held(s.hertz_r) + held(s.inertia_mean) + held(s.inertia) + held(s.fixed);
-  const std::size_t pairs = held(I.pairs) + held(I.hist) + held(I.warm) + held(I.pair_out) + held(I.pair_contacts) +
-                            held(I.pair_worst) + held(I.apart) + held(I.adj_off) + held(I.adj);
+  const std::size_t pairs = I.list_mem.capacity() + I.force_mem.capacity() + held(I.warm) + held(I.pair_worst) +
+                            held(I.apart) + held(I.adj_off);
   std::size_t walls = held(I.wall_worst) + held(I.wall_chunk) + held(I.wall_next);
   for (const auto& c : I.wall_chunk) walls += held(c);
   for (const auto& c : I.wall_next) walls += held(c);
@@ -1027,7 +1166,7 @@ void World::save(binio::Writer& w) const {
   w.podVec(s_.shape), w.podVec(s_.material), w.podVec(s_.fixed);
   // run state
   w.pod(dt_), w.pod(t_), w.pod(steps_), w.pod(rebuilds_);
-  w.podVec(I.pairs);
+  w.podArray(I.pairs.data(), I.pairs.size());
   w.pod<std::uint64_t>(I.hist.size());
   for (const auto& h : I.hist) w.pod(h.key), w.pod(h.touched), h.hist.save(w);
   w.vec3s(I.warm), w.vec3s(I.x_at_build);
@@ -1040,7 +1179,7 @@ void World::save(binio::Writer& w) const {
     e.hist.save(w);
   });
   // last step's pair forces (diagnostics after a reload: coordination, force pictures)
-  w.podVec(I.pair_contacts);
+  w.podArray(I.pair_contacts.data(), I.pair_contacts.size());
   w.pod<std::uint64_t>(I.pair_out.size());
   for (const auto& o : I.pair_out) w.vec3(o.F_B), w.vec3(o.tau_A), w.vec3(o.tau_B);
   w.pod(max_overlap_frac_);
@@ -1137,9 +1276,9 @@ std::unique_ptr<World> World::load(binio::Reader& r, int threads) {
   r.section("run state");
   W->dt_ = r.pod<double>(), W->t_ = r.pod<double>(), W->steps_ = r.pod<long>(), W->rebuilds_ = r.pod<int>();
   Impl& I = *W->impl_;
-  I.pairs = r.podVec<Pair>();
-  I.hist.resize(r.count(32));
-  for (auto& h : I.hist) h.key = r.pod<int>(), h.touched = r.pod<bool>(), h.hist.load(r);
+  const std::vector<Pair> pairs = r.podVec<Pair>();
+  std::vector<HistSlot> hist(r.count(32));
+  for (auto& h : hist) h.key = r.pod<int>(), h.touched = r.pod<bool>(), h.hist.load(r);
   I.warm = r.vec3s();
   I.x_at_build = r.vec3s();
   // Wall contacts, each checked against the walls and grains read above: in grain order, each
@@ -1186,26 +1325,32 @@ std::unique_ptr<World> World::load(binio::Reader& r, int threads) {
     }
   }
   if (!walls_ok) r.fail("wall contacts are inconsistent with the walls and grains (damaged file)");
-  I.pair_contacts = r.podVec<int>();
-  I.pair_out.resize(r.count(72));
-  for (auto& o : I.pair_out) o.F_B = r.vec3(), o.tau_A = r.vec3(), o.tau_B = r.vec3();
+  const std::vector<int> contacts = r.podVec<int>();
+  std::vector<interaction::Wrench> pair_out(r.count(72));
+  for (auto& o : pair_out) o.F_B = r.vec3(), o.tau_A = r.vec3(), o.tau_B = r.vec3();
   W->max_overlap_frac_ = r.pod<double>();
   W->worst_particle_ = r.pod<int>();
   W->prepareTables();
   size_t hist_need = 0;
   I.placeWalls(static_cast<int>(n), walls);
-  bool ok = (I.warm.size() == I.pairs.size() || I.warm.empty()) && I.x_at_build.size() == n && W->dt_ > 0;
-  for (const auto& p : I.pairs) {
+  bool ok = (I.warm.size() == pairs.size() || I.warm.empty()) && I.x_at_build.size() == n && W->dt_ > 0;
+  for (const auto& p : pairs) {
     ok = ok && p.i >= 0 && p.j > p.i && p.j < static_cast<int>(n) && p.hist_off == static_cast<int>(hist_need);
     hist_need += p.cap;
   }
-  if (!ok || hist_need != I.hist.size()) r.fail("neighbour list or contact history is inconsistent (damaged file)");
+  if (!ok || hist_need != hist.size()) r.fail("neighbour list or contact history is inconsistent (damaged file)");
   double rmax = 0;
   for (double b : W->s_.bound_r) rmax = std::max(rmax, b);
   I.skin = W->cfg_.skin_fraction * rmax;
-  if (I.pair_contacts.size() != I.pairs.size() || I.pair_out.size() != I.pairs.size())
+  if (contacts.size() != pairs.size() || pair_out.size() != pairs.size())
     r.fail("pair force arrays are inconsistent (damaged file)");
-  I.buildAdjacency(static_cast<int>(n));
+  // Into the two regions, as a build leaves them.
+  Impl::carveList(I.list_mem, pairs.size(), hist.size(), I.pairs, I.hist, I.pair_contacts);
+  std::uninitialized_copy(pairs.begin(), pairs.end(), I.pairs.begin());
+  std::uninitialized_copy(hist.begin(), hist.end(), I.hist.begin());
+  std::uninitialized_copy(contacts.begin(), contacts.end(), I.pair_contacts.begin());
+  I.carveForces(static_cast<int>(n), W->cfg_.threads);
+  std::copy(pair_out.begin(), pair_out.end(), I.pair_out.begin());
   W->ready_ = true;
   return W;
 }

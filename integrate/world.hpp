@@ -131,6 +131,8 @@ class World {
   double contactsPerParticle() const;
   /// Pairs in the neighbour list (bounding spheres within the skin), touching or not.
   std::size_t listedPairs() const;
+  /// The listed pairs (i < j), in the list's order: sorted by i, then j.
+  std::vector<std::pair<int, int>> neighbourPairs() const;
   /// Grain-grain contacts (sub-contacts counted once per touching pair) of each particle.
   std::vector<int> contactCounts() const;
   /// Sum of the contact force magnitudes on each particle [N] (grains and walls), last step.

@@ -37,9 +37,14 @@ class Writer {
   }
   template <class T>
   void podVec(const std::vector<T>& v) {
+    podArray(v.data(), v.size());
+  }
+  /// n values at p, as podVec writes a vector of them (the count, then the bytes).
+  template <class T>
+  void podArray(const T* p, std::size_t n) {
     static_assert(std::is_trivially_copyable_v<T>);
-    pod<std::uint64_t>(v.size());
-    if (!v.empty()) buf_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    pod<std::uint64_t>(n);
+    if (n) buf_.append(reinterpret_cast<const char*>(p), n * sizeof(T));
   }
   void vec3s(const std::vector<Vec3>& v) {
     pod<std::uint64_t>(v.size());

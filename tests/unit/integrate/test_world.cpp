@@ -197,6 +197,65 @@ TEST(WorldBookkeeping, VerletListFindsEveryContactABruteForceSearchFinds) {
   EXPECT_GT(w.neighbourRebuilds(), 5) << "the list must be rebuilt during the run";
 }
 
+TEST(WorldBookkeeping, NeighbourListHoldsExactlyThePairsWithinTheSkinInOrderAtAnyThreadCount) {
+  // Spheres and tri-spheres of three sizes: most in a cloud, a few far out (so the cell grid is
+  // coarsened), stepped under gravity through several list builds. The cloud's grains overlap as
+  // placed, so the guard's overlap and speed limits are off: only the list is under test. After each
+  // build the list must be every pair (i < j) whose bounding spheres come within the skin, sorted
+  // by (i, j), and the same list at 1, 2 and 3 threads.
+  auto make = [](int threads) {
+    WorldConfig cfg;
+    cfg.threads = threads;
+    cfg.gravity = Vec3(0, 0, -9.81);
+    cfg.max_overlap_fraction = std::numeric_limits<double>::infinity();
+    cfg.max_speed_m_s = std::numeric_limits<double>::infinity();
+    auto w = std::make_unique<World>(cfg);
+    const int m = w->addMaterial(elastic(1e7));
+    const int shapes[] = {w->addShape(Sphere(0.002)), w->addShape(Sphere(0.005)),
+                          w->addShape(TriSphere(0.002, 0.002))};
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (int k = 0; k < 400; ++k) {
+      Pose X;
+      X.position_m = Vec3(u(rng), u(rng), u(rng)) * 0.05;
+      if (k % 97 == 0) X.position_m *= 20;  // far out: a grid of 4.4 mm cells would not be O(N)
+      w->addParticle(shapes[k % 3], m, X, Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5));
+    }
+    return w;
+  };
+  auto brute = [](const World& w) {
+    const auto& s = w.state();
+    const int n = static_cast<int>(s.size());
+    double rmax = 0;
+    for (double r : s.bound_r) rmax = std::max(rmax, r);
+    const double skin = WorldConfig{}.skin_fraction * rmax;
+    std::vector<std::pair<int, int>> out;
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) {
+        const double rr = s.bound_r[i] + s.bound_r[j] + skin;
+        if ((s.x[j] - s.x[i]).squaredNorm() < rr * rr) out.emplace_back(i, j);
+      }
+    return out;
+  };
+  auto w1 = make(1), w2 = make(2), w3 = make(3);
+  int builds = 0;
+  size_t most = 0;
+  for (int step = 0; step < 3000; ++step) {
+    const int before = w1->neighbourRebuilds();
+    w1->step(), w2->step(), w3->step();
+    if (step > 0 && w1->neighbourRebuilds() == before) continue;
+    ++builds;
+    const auto list = w1->neighbourPairs();
+    most = std::max(most, list.size());
+    ASSERT_EQ(list, brute(*w1)) << "step " << step;
+    ASSERT_EQ(w2->neighbourPairs(), list) << "2 threads, step " << step;
+    ASSERT_EQ(w3->neighbourPairs(), list) << "3 threads, step " << step;
+    ASSERT_EQ(w2->stateHash(), w1->stateHash()) << "step " << step;
+  }
+  EXPECT_GT(builds, 5) << "the list must be rebuilt during the run";
+  EXPECT_GT(most, 100u) << "the cloud must hold pairs for this to test anything";
+}
+
 TEST(WorldBookkeeping, EndedContactLeavesNoTangentialHistory) {
   // A sphere slid along a plane then lifted off and set down again: the tangential spring must
   // start from zero at the new contact (the old contact's history is dropped when it ends). On

@@ -138,7 +138,7 @@ int main(int argc, char** argv) {
   bench->require_subcommand(1);
   std::string b_shape = "sphere";
   int b_particles = 20000, b_steps = 20000, b_threads = 2;
-  double b_dt = 1e-5, b_size = 0;
+  double b_dt = 1e-5, b_size = 0, b_spacing = 0;
   settle->add_option("--shape", b_shape, "sphere | trisphere | polyhedron | ellipsoid")
       ->check(CLI::IsMember({"sphere", "trisphere", "polyhedron", "ellipsoid"}));
   settle->add_option("--particles", b_particles, "number of grains")->check(CLI::PositiveNumber);
@@ -146,6 +146,8 @@ int main(int argc, char** argv) {
   settle->add_option("--threads", b_threads, "OpenMP threads")->check(CLI::PositiveNumber);
   settle->add_option("--dt", b_dt, "time step [s] (benchmark A: 1e-5)")->check(CLI::PositiveNumber);
   settle->add_option("--size", b_size, "sphere radius / tri-sphere circumscribed radius / cube half-edge [m]");
+  settle->add_option("--spacing", b_spacing, "lattice spacing [m] (default: the benchmark's, or 2.2 x the bounding radius)")
+      ->check(CLI::PositiveNumber);
   auto* bwheel = bench->add_subcommand("wheel", "the quick wheel case on its settled bed, fixed steps from a cached state (one JSON line)");
   studies::WheelBenchParams bw;
   bwheel->add_option("--shape", bw.shape, "sphere | trisphere | polyhedron")
@@ -401,6 +403,7 @@ int main(int argc, char** argv) {
       // Ellipsoids: semi-axes 2, 1.5, 1 mm (the settle box scales (1, 0.75, 0.5) by size).
       if (p.kind == scenes::GrainKind::Ellipsoid) p.size_m = 2e-3;
       if (b_size > 0) p.size_m = b_size, p.spacing_m = 0;
+      if (b_spacing > 0) p.spacing_m = b_spacing;
       auto r = studies::runSettleBench(p, b_steps);
       r.shape = b_shape;
       std::cout << r.json() << std::endl;

@@ -55,13 +55,16 @@ for k in $(seq "$runs"); do
 done
 python3 - "$work/rates.txt" <<'PY'
 import statistics, sys
-rates = {}
+rates, contacts = {}, []
 for line in open(sys.argv[1]):
-    k, v, _ = line.split()
+    k, v, c = line.split()
     rates.setdefault(k, []).append(float(v))
+    if c != "-": contacts.append(float(c))
 med = {k: statistics.median(v) for k, v in rates.items()}
 for k, v in rates.items():
     print("  %-10s median %.3e grain-steps/s  (runs: %s)" % (k, med[k], ", ".join("%.3e" % x for x in v)))
+if contacts:
+    print("  interlock's grains end with %.2f contacts each (median): the pile has formed when this is ~2 or more" % statistics.median(contacts))
 if "liggghts" in med:
     print("  interlock / liggghts = %.2f" % (med["interlock"] / med["liggghts"]))
 PY

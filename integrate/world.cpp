@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <exception>
 #include <limits>
 #include <new>
 #include <sstream>
@@ -466,56 +467,72 @@ void World::rebuildNeighbours() {
         sorted[fill[lin(cxyz[i].x(), cxyz[i].y(), cxyz[i].z())]++] = {x.x(), x.y(), x.z(), s_.bound_r[i], i};
       }
     }
-    // One pass: each thread lists the pairs (i, j > i) of its own contiguous range of i into its
-    // own buffer, then writes them to their place, with their history offsets, and carries over
-    // their histories. Every i gets its pairs sorted by j, so the list is the same, in the same
-    // order, at any thread count; each pair's slots are copied or cleared whoever does it.
+    // Each thread lists the pairs (i, j > i) of its own contiguous range of i into its own
+    // buffer; then, once the list is laid out, it writes them to their place with their history
+    // offsets and carries over their histories. Every i gets its pairs sorted by j, so the list is
+    // the same, in the same order, at any thread count; each pair's slots are copied or cleared
+    // whoever does it. (Nothing that can throw runs inside a parallel region: an exception there
+    // would end the program, so the layout is between the two, and a failed buffer is rethrown.)
     std::vector<int> cnt(n + 1, 0);
     const int nthreads = std::max(1, std::min(cfg_.threads, n));
+    std::vector<std::vector<int>> js_of(nthreads);
     std::vector<long long> slots_of(nthreads + 1, 0);  // history slots of each thread's pairs, then offsets
+    std::vector<std::exception_ptr> failed(nthreads);
     const double skin = I.skin;
+    int team = 1;
+    auto rangeOf = [&](int t, int nt) {
+      return std::pair<int, int>(static_cast<int>(static_cast<long long>(n) * t / nt),
+                                 static_cast<int>(static_cast<long long>(n) * (t + 1) / nt));
+    };
 #pragma omp parallel num_threads(nthreads)
     {
       const int nt = omp_get_num_threads(), t = omp_get_thread_num();
-      const int i0 = static_cast<int>(static_cast<long long>(n) * t / nt);
-      const int i1 = static_cast<int>(static_cast<long long>(n) * (t + 1) / nt);
-      std::vector<int> js;
-      js.reserve(static_cast<size_t>(8) * (i1 - i0));
+      if (t == 0) team = nt;
+      const auto [i0, i1] = rangeOf(t, nt);
+      std::vector<int>& js = js_of[t];
       long long my_slots = 0;
-      for (int i = i0; i < i1; ++i) {
-        const size_t first = js.size();
-        const Vec3& xi = s_.x[i];
-        const double ri = s_.bound_r[i] + skin;
-        const Eigen::Array3i& c = cxyz[i];
-        const int x0 = std::max(c.x() - 1, 0), x1 = std::min(c.x() + 1, nx - 1);
-        for (int z = std::max(c.z() - 1, 0); z <= std::min(c.z() + 1, nz - 1); ++z)
-          for (int y = std::max(c.y() - 1, 0); y <= std::min(c.y() + 1, ny - 1); ++y) {
-            const int k_end = start[lin(x1, y, z) + 1];
-            for (int k = start[lin(x0, y, z)]; k < k_end; ++k) {
-              const Cand& q = sorted[k];
-              if (q.idx <= i) continue;
-              const double dx = q.x - xi.x(), dy = q.y - xi.y(), dz = q.z - xi.z();
-              const double rr = ri + q.r;
-              // The same expression as Eigen's squaredNorm (x, y, z summed left to right) and
-              // the same radius sum, so the list is the one the first form built.
-              if (dx * dx + dy * dy + dz * dz < rr * rr) js.push_back(q.idx);
+      try {
+        js.reserve(static_cast<size_t>(8) * (i1 - i0));
+        for (int i = i0; i < i1; ++i) {
+          const size_t first = js.size();
+          const Vec3& xi = s_.x[i];
+          const double ri = s_.bound_r[i] + skin;
+          const Eigen::Array3i& c = cxyz[i];
+          const int x0 = std::max(c.x() - 1, 0), x1 = std::min(c.x() + 1, nx - 1);
+          for (int z = std::max(c.z() - 1, 0); z <= std::min(c.z() + 1, nz - 1); ++z)
+            for (int y = std::max(c.y() - 1, 0); y <= std::min(c.y() + 1, ny - 1); ++y) {
+              const int k_end = start[lin(x1, y, z) + 1];
+              for (int k = start[lin(x0, y, z)]; k < k_end; ++k) {
+                const Cand& q = sorted[k];
+                if (q.idx <= i) continue;
+                const double dx = q.x - xi.x(), dy = q.y - xi.y(), dz = q.z - xi.z();
+                const double rr = ri + q.r;
+                // The same expression as Eigen's squaredNorm (x, y, z summed left to right) and
+                // the same radius sum, so the list is the one the first form built.
+                if (dx * dx + dy * dy + dz * dz < rr * rr) js.push_back(q.idx);
+              }
             }
-          }
-        std::sort(js.begin() + first, js.end());
-        for (size_t e = first; e < js.size(); ++e) my_slots += capOf(i, js[e]);
-        cnt[i + 1] = static_cast<int>(js.size() - first);
+          std::sort(js.begin() + first, js.end());
+          for (size_t e = first; e < js.size(); ++e) my_slots += capOf(i, js[e]);
+          cnt[i + 1] = static_cast<int>(js.size() - first);
+        }
+      } catch (...) {
+        failed[t] = std::current_exception();
       }
       slots_of[t + 1] = my_slots;
-#pragma omp barrier
-#pragma omp single
-      {
-        for (int i = 0; i < n; ++i) cnt[i + 1] += cnt[i];
-        for (int u = 0; u < nt; ++u) slots_of[u + 1] += slots_of[u];
-        Impl::carveList(I.force_mem, cnt[n], static_cast<size_t>(slots_of[nt]), pairs, hist, contacts);
-        warm.assign(warm_on ? pairs.size() : 0, Vec3::Zero());
-      }
-      // This thread's pairs, and where the old list's pairs of its first grain begin (both lists
-      // are sorted by (i, j)).
+    }
+    for (const auto& e : failed)
+      if (e) std::rethrow_exception(e);
+    for (int i = 0; i < n; ++i) cnt[i + 1] += cnt[i];
+    for (int u = 0; u < team; ++u) slots_of[u + 1] += slots_of[u];
+    Impl::carveList(I.force_mem, cnt[n], static_cast<size_t>(slots_of[team]), pairs, hist, contacts);
+    warm.assign(warm_on ? pairs.size() : 0, Vec3::Zero());
+    // One iteration per range of the first region, whatever team this region gets.
+#pragma omp parallel for schedule(static, 1) num_threads(team)
+    for (int t = 0; t < team; ++t) {
+      // Where the old list's pairs of this range's first grain begin (both lists are sorted by (i, j)).
+      const auto [i0, i1] = rangeOf(t, team);
+      const std::vector<int>& js = js_of[t];
       const int k0 = cnt[i0];
       size_t o = std::lower_bound(old_pairs.begin(), old_pairs.end(), i0, [](const Pair& p, int i) { return p.i < i; }) -
                  old_pairs.begin();

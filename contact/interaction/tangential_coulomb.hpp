@@ -18,8 +18,8 @@ struct TangentialMindlin {
   /// Rotates the history onto the current tangent plane (keeping its length: the spring was
   /// stretched, not shortened, by the rotation of the contact), adds v_t dt, and returns the
   /// tangential force on B. S_t = 8 G* sqrt(R delta); damping uses the same restitution ratio.
-  /// Inline (here, not in a .cpp): it runs once per contact per step, and as a call across
-  /// libraries it was 13 % of benchmark A's samples beside the pair loop that calls it.
+  /// Inline (here, not in a .cpp): it runs once per contact per step (13 % of benchmark A's perf
+  /// samples were inside it), and from another library the pair loop could not inline it.
   static Vec3 force(History& h, const Vec3& n, const Vec3& v_t, double dt, double S_t, double c_t, double mu,
                     double Fn_repulsive) {
     const double len = h.xi.norm();

@@ -88,8 +88,9 @@ Pose poseOf(const ParticleState& s, int i) {
 namespace {
 // A raw, cache-line aligned block whose pages stay mapped from one neighbour-list build to the
 // next. The list's arrays used to be allocated afresh at every build; each build then touched
-// ~10 MB of new pages for 20,000 spheres, and the page faults were half of its time (a build took
-// ~27 ms; with glibc keeping freed blocks mapped, 11 ms, but the heap's holes raised peak memory).
+// ~10 MB of new pages for 20,000 spheres, and the page faults were half of its time (with the
+// one-pass search, 22 ms a build; with glibc keeping freed blocks mapped, 11 ms, but the heap's
+// holes raised peak memory).
 // Growing does not keep the contents: only a region whose contents are dead is ever grown.
 class Region {
  public:

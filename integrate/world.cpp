@@ -431,8 +431,9 @@ void World::rebuildNeighbours() {
   Span<Pair> pairs;
   Span<HistSlot> hist;
   Span<int> contacts;  // carried too: the pair loop reads it as "has history"
-  if (n <= 1) Impl::carveList(I.force_mem, 0, 0, pairs, hist, contacts);
-  if (n > 1) {
+  if (n <= 1) {
+    Impl::carveList(I.force_mem, 0, 0, pairs, hist, contacts);
+  } else {
     // Cell grid; if particles are spread far apart, coarsen so the grid stays O(N).
     double cell = h;
     Eigen::Array3i dims;

@@ -51,11 +51,12 @@ CASE=slip_+0.300_w2.00
 # Same physics: byte-identical series/contacts/sweep tables, and summary.json and bed.json equal
 # once their measured-cost lines (wall time, CPU time, peak memory, and the most threads a case
 # ran on: a farm gives a case more once other workers run out) are dropped.
-strip() { grep -v -E '"(wall_s|cpu_s|peak_rss_mb|threads_max)"' "$1"; }
-# A CSV without its wall_s, cpu_s, peak_rss_mb and threads_max columns (found by name in the header row).
+COST='wall_s|cpu_s|peak_rss_mb|threads_max'
+strip() { grep -v -E "\"($COST)\"" "$1"; }
+# A CSV without those columns (found by name in the header row).
 strip_csv() {
-  awk -F, 'BEGIN { OFS = "," } /^#/ { print; next }
-    !h { for (i = 1; i <= NF; i++) drop[i] = ($i == "wall_s" || $i == "cpu_s" || $i == "peak_rss_mb" || $i == "threads_max"); h = 1 }
+  awk -F, -v cost="^($COST)\$" 'BEGIN { OFS = "," } /^#/ { print; next }
+    !h { for (i = 1; i <= NF; i++) drop[i] = ($i ~ cost); h = 1 }
     { line = ""; for (i = 1; i <= NF; i++) if (!drop[i]) line = line (line == "" ? "" : ",") $i; print line }' "$1"
 }
 same_table() {  # REF RUN FILE

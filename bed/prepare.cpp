@@ -80,6 +80,7 @@ void BedSpec::validate(const std::string& where) const {
   need(shear_modulus_Pa > 0, "shear_modulus_Pa must be > 0");
   need(max_trials >= 1 && max_trials <= 20, "max_trials must be in [1, 20]");
   need(rest_energy > 0 && max_settle_time_s > 0, "rest_energy and max_settle_time_s must be > 0");
+  need(freeze_depth_d >= 0, "freeze_depth_d must be >= 0 (grain sizes; 0 holds no grains)");
   need(grain.trisphere_spacing_ratio > 0 && grain.trisphere_spacing_ratio <= 2, "trisphere spacing ratio must be in (0, 2]");
   need(grain.poly_vertices >= 4 && grain.poly_templates >= 1, "polyhedra need >= 4 vertices and >= 1 template");
   need(grain.ellipsoid_elongation > 0 && grain.ellipsoid_elongation <= 1 && grain.ellipsoid_flatness > 0 &&
@@ -206,15 +207,30 @@ long settle(World& w, const BedSpec& spec, const Progress& prog) {
   const long max_steps = static_cast<long>(spec.max_settle_time_s / dt);
   const long min_steps = static_cast<long>(0.05 / dt);  // let the fall start (50 ms)
   long steps = 1;
+  // A paper-size layer settles for an hour or more: say where it is every half minute, with the
+  // time left if it runs to max_settle_time_s (it stops sooner once at rest).
+  const util::Stopwatch clock;
+  double said_at = 0;
   while (steps < max_steps) {
     w.step(static_cast<int>(check));
     steps += check;
-    if (steps >= min_steps && w.kineticEnergy() < e_rest) break;
+    const double ke = w.kineticEnergy();
+    if (steps >= min_steps && ke < e_rest) break;
+    if (prog.line && clock.seconds() - said_at >= 30) {
+      said_at = clock.seconds();
+      std::ostringstream os;
+      os << "  settling " << s.size() << " grains: " << steps * dt << " of at most " << spec.max_settle_time_s
+         << " s simulated, KE/(M g d) = " << ke / (mass * g * d) << " (at rest below " << spec.rest_energy
+         << "), at most " << util::timeText(said_at / steps * (max_steps - steps)) << " left";
+      prog.line(os.str());
+    }
   }
   if (prog.line) {
     std::ostringstream os;
-    os << "  settled " << s.size() << " grains in " << steps << " steps (" << steps * dt << " s), KE/(M g d) = "
-       << w.kineticEnergy() / (mass * g * d);
+    int held = 0;
+    for (unsigned char f : s.fixed) held += f != 0;
+    os << "  settled " << s.size() << " grains" << (held ? " (" + std::to_string(held) + " held)" : std::string()) << " in "
+       << steps << " steps (" << steps * dt << " s), KE/(M g d) = " << w.kineticEnergy() / (mass * g * d);
     prog.line(os.str());
   }
   return steps;
@@ -346,7 +362,25 @@ std::unique_ptr<World> prepareBed(const BedSpec& spec, BedReport& rep, const Pro
   } else {
     w = makeBedBox(spec);
   }
+  // Held grains: those well below the layer being settled (BedSpec::freeze_depth_d). A grain
+  // once held stays held (the windows only rise) until all are released after the last layer.
+  auto hold_below = [&](double z_m) {
+    auto& st = w->state();
+    int held = 0;
+    for (int i = 0; i < static_cast<int>(st.size()); ++i) {
+      if (!st.fixed[i] && st.x[i].z() < z_m) w->setFixed(i);
+      held += st.fixed[i] != 0;
+    }
+    return held;
+  };
   for (int k = first_layer; k < spec.layers; ++k) {
+    if (spec.freeze_depth_d > 0 && k > 0) {
+      const double z = level - spec.freeze_depth_d * d;
+      const int held = hold_below(z);
+      std::ostringstream os;
+      os << "layer " << k + 1 << ": " << held << " grains below z = " << z << " m held while it settles";
+      say(os.str());
+    }
     const int mat = w->addMaterial(soil(spec, spec.settle_friction));
     double top = 0;
     for (int i = 0; i < static_cast<int>(w->state().size()); ++i) top = std::max(top, grainTop(*w, i));
@@ -461,6 +495,17 @@ std::unique_ptr<World> prepareBed(const BedSpec& spec, BedReport& rep, const Pro
     // world is saved as it is now, so the next layer starts from the same bits whether or not
     // the run was stopped here.
     if (!ck.path.empty() && k + 1 < spec.layers) util::writeFileAtomic(ck.path, packLayers(*w, ck, k + 1, level, rep));
+  }
+  if (spec.freeze_depth_d > 0) {
+    // Release the held grains and let the whole bed settle once more: they have not yet felt
+    // the layers laid on them since they were held.
+    int released = 0;
+    for (int i = 0; i < static_cast<int>(w->state().size()); ++i)
+      if (w->state().fixed[i]) w->setFixed(i, false), ++released;
+    if (released > 0) {
+      say("releasing " + std::to_string(released) + " held grains; the whole bed settles once more");
+      settle(*w, spec, prog);
+    }
   }
   // The run friction for every grain (materials 1..layers); the walls keep theirs.
   for (int m = 1; m < w->numMaterials(); ++m) {

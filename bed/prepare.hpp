@@ -75,6 +75,11 @@ struct BedSpec {
   double dt_safety = 0.2;
   double rest_energy = 1e-5;         ///< at rest: kinetic energy < rest_energy * N m g d
   double max_settle_time_s = 2.0;    ///< per settling phase
+  /// Grains whose centre lies more than this many grain sizes (d) below a new layer's window are
+  /// held (World::setFixed) while that layer settles, and released, with one more settle of the
+  /// whole bed, after the last layer. 0: none held, every layer settles with all grains below it.
+  /// Layer k then costs about the layer and a band below it instead of k layers.
+  double freeze_depth_d = 0;
   std::uint64_t seed = 1;
   int threads = 1;
   void validate(const std::string& where) const;

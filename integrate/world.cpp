@@ -69,6 +69,7 @@ struct alignas(64) Hot {
   // x finite and, for a tri-sphere, its three sub-centres: decided once per grain here (Eigen's
   // allFinite, called six times per listed tri-sphere pair, was 4 % of a quick wheel step).
   bool finite;
+  bool fixed;  // held (World::setFixed): a pair of two held grains is not evaluated
   alignas(64) Vec3 v;  // velocity (world) [m/s]
   Vec3 w;              // angular velocity (world) [rad/s]
   double m, I;         // mass, mean principal inertia
@@ -319,6 +320,7 @@ int World::addParticle(int shape, int material, const Pose& X, const Vec3& v, co
 
 void World::setFixed(int i, bool fixed) {
   if (i < 0 || i >= static_cast<int>(s_.size())) throw std::invalid_argument("setFixed: unknown particle " + std::to_string(i));
+  const bool was = s_.fixed[i] != 0;
   s_.fixed[i] = fixed;
   if (fixed) {
     s_.inv_mass[i] = 0;
@@ -327,6 +329,9 @@ void World::setFixed(int i, bool fixed) {
   } else {
     s_.inv_mass[i] = 1.0 / s_.mass[i];
     s_.inv_inertia[i] = s_.inertia[i].cwiseInverse();
+    // Released at rest. While held, the kicks still add the torques to L (the zero inverse
+    // inertia keeps it from turning), so L holds the torque impulse of the whole hold.
+    if (was) s_.v[i] = s_.L[i] = Vec3::Zero();
   }
 }
 
@@ -590,6 +595,7 @@ void World::fillHot(int i) {
   h.kind = refs_[s_.shape[i]].kind;
   h.sphere_r = 0.0;
   h.finite = finite3(h.x);
+  h.fixed = s_.fixed[i] != 0;
   if (h.kind == ShapeKind::Sphere) {
     h.sphere_r = refs_[s_.shape[i]].as<Sphere>().radius_m;
   } else if (h.kind == ShapeKind::TriSphere) {
@@ -648,6 +654,13 @@ void World::computeForces() {
   const int k_end = std::min(np, (pc + 1) * Impl::kPairChunk);
   for (int k = pc * Impl::kPairChunk; k < k_end; ++k) {
     const Pair& p = I.pairs[k];
+    const Hot& hi = I.hot[p.i];
+    const Hot& hj = I.hot[p.j];
+    // Two held grains (a settled bed's lower layers while the next one settles, bed/prepare.hpp):
+    // neither moves, so their contact would return what it returned when they were held (zero
+    // relative velocity: no damping, no tangential increment). Its history, contact count and
+    // wrench are kept as they are, so releasing the grains picks the contact up unchanged.
+    if (hi.fixed && hj.fixed) continue;
     // Most listed pairs are not in contact (the skin): touch their memory as little as possible.
     // A pair holds history exactly when it touched last step (untouched slots are cleared at the
     // end of each step), so pairs that did not touch skip their slots' cache lines entirely.
@@ -658,8 +671,6 @@ void World::computeForces() {
         if (hs[c].key >= 0) hs[c].touched = false;
     m.clear();
     Status st = Status::Ok;
-    const Hot& hi = I.hot[p.i];
-    const Hot& hj = I.hot[p.j];
     const bool poly_poly = hi.kind == ShapeKind::Polyhedron && hj.kind == ShapeKind::Polyhedron && cfg_.narrowphase.analytic;
     if (hi.kind == ShapeKind::Sphere && hj.kind == ShapeKind::Sphere && cfg_.narrowphase.analytic) {
       // Sphere pairs (most of a sphere bed): the table's analytic cell, called directly.

@@ -82,7 +82,9 @@ class World {
   int addParticle(int shape, int material, const Pose& X, const Vec3& v = Vec3::Zero(),
                   const Vec3& omega = Vec3::Zero());
   /// Holds particle i in place (a rigid floor or fixture): zero inverse mass and inertia, so it
-  /// neither moves nor turns; its mass still sets the damping of its contacts.
+  /// neither moves nor turns; its mass still sets the damping of its contacts. A contact between
+  /// two held grains is not evaluated: it keeps its history and its last force until one of
+  /// them is released. Releasing a held grain (fixed = false) leaves it at rest.
   void setFixed(int i, bool fixed = true);
   int addPlane(PlaneWall w);
   int addMesh(MeshWall w);

@@ -3,10 +3,13 @@
 # Cost of one `paper`-preset wheel run at full size, measured for a stated number of steps and
 # projected to the run's planned time. Preparing the paper bed properly (7 layers, closed loop)
 # is projected at ~2e5 s on 2 cores, so this measures on a stand-in of the same size: all
-# 387,667 tri-spheres deposited as one loose layer and settled only 0.01 s (dense, not at rest).
+# 387,667 tri-spheres deposited as one loose layer (a lattice column ~0.5 m tall) at the settling
+# friction 0.9 and settled until at rest (the bed's kinetic-energy criterion) or SETTLE_S
+# simulated seconds. SETTLE_S=0.01 gives the older, cheaper stand-in: a falling cloud with almost
+# no contacts, which costs less per step than a settled bed.
 # The wheel then runs two step counts; the difference gives the cost per step without the
 # start-up (reading the bed, height map) and the checkpoint written at the stop.
-# usage: studies/bench/paper_cost.sh [OUT=out/paper-cost] [STEPS_A=100] [STEPS_B=200] [THREADS=2]
+# usage: studies/bench/paper_cost.sh [OUT=out/paper-cost] [STEPS_A=100] [STEPS_B=200] [THREADS=2] [SETTLE_S=1.0]
 # (the rig advances 100 steps at a time: a run stops at the first multiple of 100 past STEPS)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -14,15 +17,16 @@ OUT=${1:-out/paper-cost}
 A=${2:-100}
 B=${3:-200}
 T=${4:-2}
-CLI=./build/studies/interlock
+SETTLE_S=${5:-1.0}
+CLI=${CLI:-./build/studies/interlock}  # CLI=path runs another build (e.g. a copy kept while build/ changes)
 mkdir -p "$OUT"
 cat > "$OUT/bed.yaml" <<EOF
 preset: paper
 bed: {name: paper-standin, closed_loop: false, layers: 1}
-run: {max_settle_time_s: 0.01}
+run: {max_settle_time_s: $SETTLE_S}
 EOF
 if [ ! -f "$OUT/bed/bed.ilbed" ]; then
-  /usr/bin/time -f "%e %M" -o "$OUT/bed.time" $CLI bed "$OUT/bed.yaml" --out "$OUT/bed" --threads "$T" || {
+  /usr/bin/time -f "%e %M" -o "$OUT/bed.time" $CLI bed "$OUT/bed.yaml" --out "$OUT/bed" --threads "$T" 2> "$OUT/bed.log" || {
     rc=$?; [ $rc -eq 5 ] || exit $rc; }  # exit 5: the (loose) layer missed the target packing: expected
 fi
 cat > "$OUT/wheel.yaml" <<EOF
@@ -58,12 +62,22 @@ if sb == sa:
     sys.exit(f"paper_cost: both runs stopped at step {sa}; give step counts at least 100 apart")
 per_step = (tb - ta) / (sb - sa)
 bed = open(f"{out}/bed.time").read().split() if __import__("os").path.exists(f"{out}/bed.time") else None
+# The stand-in's settling: grains x steps, from its log (absent for a bed made by an older script).
+settle = None
+if __import__("os").path.exists(f"{out}/bed.log"):
+    sm = re.search(r"settled (\d+) grains in (\d+) steps \(([0-9.eE+-]+) s\)", open(f"{out}/bed.log").read())
+    if sm:
+        settle = {"grains": int(sm.group(1)), "steps": int(sm.group(2)), "simulated_s": float(sm.group(3))}
 r = {"grains": grains, "dt_s": dt, "steps_measured": [sa, sb], "wall_s": [ta, tb], "s_per_step": per_step,
      "us_per_grain_step": 1e6 * per_step / grains, "peak_rss_mb": max(ma, mb) / 1024,
      "planned_s": planned_s, "planned_steps": planned_steps,
      "projected_run_s": per_step * planned_steps, "projected_run_h": per_step * planned_steps / 3600,
-     "standin_bed": {"wall_s": float(bed[0]), "peak_rss_mb": float(bed[1]) / 1024} if bed else None,
-     "note": "stand-in bed: one loose layer settled 0.01 s; a settled 7-layer bed has more contacts per grain"}
+     "standin_bed": dict({"wall_s": float(bed[0]), "peak_rss_mb": float(bed[1]) / 1024},
+                         **({"settle": settle, "us_per_grain_step": 1e6 * float(bed[0]) / (settle["grains"] * settle["steps"])}
+                            if settle else {})) if bed else None,
+     "note": "stand-in bed: all grains deposited as one loose lattice column at friction 0.9 and settled "
+             "(to rest or the SETTLE_S limit, see standin_bed.settle); its cost per grain-step is its wall time "
+             "over grains x settle steps, deposit, measurement and the bed file's write included"}
 json.dump(r, open(f"{out}/paper_cost.json", "w"), indent=1)
 print(json.dumps(r, indent=1))
 EOF

@@ -95,10 +95,12 @@ bed::BedSpec readBedSpec(const Reader& r) {
   }
   if (r.has("run")) {
     const Reader u = r.child("run");
-    u.onlyKeys({"dt_safety", "rest_energy", "max_settle_time_s"});
+    u.onlyKeys({"dt_safety", "rest_energy", "max_settle_time_s", "freeze_depth_d"});
     s.dt_safety = u.number("dt_safety", 0.01, 0.5, "(fraction of the Rayleigh time)", s.dt_safety);
     s.rest_energy = u.number("rest_energy", 1e-9, 1e-1, "(kinetic energy / (M g d))", s.rest_energy);
     s.max_settle_time_s = u.number("max_settle_time_s", 0.01, 100, "s", s.max_settle_time_s);
+    s.freeze_depth_d = u.number("freeze_depth_d", 0, 1000, "(grain sizes below the new layer; 0: hold none)",
+                                s.freeze_depth_d);
   }
   try {
     s.validate(r.file());

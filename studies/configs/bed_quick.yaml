@@ -32,3 +32,6 @@ run:
   dt_safety: 0.2          # time step = 0.2 x the smallest Rayleigh time
   rest_energy: 1.0e-5     # at rest: kinetic energy below 1e-5 x (total mass x g x grain size)
   max_settle_time_s: 1.0
+  freeze_depth_d: 0       # hold grains more than this many grain sizes below each new layer while it
+                          # settles (0: hold none); all are released, and the bed settles once more,
+                          # after the last layer (docs/beds.md, "Holding the layers below")

@@ -62,6 +62,8 @@ json specToJson(const bed::BedSpec& s) {
               {"grains_per_layer", s.grainsPerLayer()}};
   // Only ellipsoid beds carry their axis ratios: the spec (and so the fingerprint that decides
   // whether a cached bed is reused) of every other bed stays what it was before ellipsoids.
+  // Likewise the hold depth, only where grains are held.
+  if (s.freeze_depth_d > 0) j["freeze_depth_d"] = s.freeze_depth_d;
   if (s.grain.kind == bed::GrainKind::Ellipsoid)
     j["grain"]["ellipsoid"] = {{"elongation", s.grain.ellipsoid_elongation}, {"flatness", s.grain.ellipsoid_flatness}};
   return j;
@@ -74,18 +76,22 @@ std::string bedReportJson(const bed::BedSpec& s, const bed::BedReport& r) {
   return json{{"spec", specToJson(s)}, {"report", r}}.dump(2);
 }
 
-bed::Progress stderrProgress(int layers) {
+bed::Progress stderrProgress(const bed::BedSpec& spec) {
   const util::Stopwatch clock;
   auto done = std::make_shared<int>(0);
+  const int layers = spec.layers;
+  // Held grains below (freeze_depth_d) cost little, so each layer then costs about its own grains
+  // and a band below them, taken as two layers' worth from the third on.
+  const bool held = spec.freeze_depth_d > 0;
   bed::Progress p;
-  p.line = [clock, done, layers](const std::string& s) {
+  p.line = [clock, done, layers, held](const std::string& s) {
     const double el = clock.seconds();
     std::string eta;
     if (s.rfind("layer ", 0) == 0 && s.find(": packing ") != std::string::npos) {
       ++*done;
       // Layer k costs about k times the first (all grains below settle with it): sum_{k>d} k / sum_{k<=d} k.
       double a = 0, b = 0;
-      for (int k = 1; k <= layers; ++k) (k <= *done ? a : b) += k;
+      for (int k = 1; k <= layers; ++k) (k <= *done ? a : b) += held ? std::min(k, 2) : k;
       eta = ", about " + util::timeText(el * b / a) + " left";
     }
     std::cerr << "[" << util::timeText(el) << eta << "] " << s << std::endl;
@@ -101,7 +107,7 @@ int runBed(const bed::BedSpec& spec, const std::string& out, bool resume) {
             << " threads\n";
   bed::BedReport rep;
   const bed::LayerCheckpoints ck{out + "/bed.ilck", json::parse(bedSpecJson(spec)).dump(), resume};
-  auto w = bed::prepareBed(spec, rep, stderrProgress(spec.layers), ck);
+  auto w = bed::prepareBed(spec, rep, stderrProgress(spec), ck);
   const std::string meta = bedReportJson(spec, rep);
   bed::writeBedFile(out + "/bed.ilbed", *w, meta);
   std::filesystem::remove(ck.path);
@@ -214,7 +220,7 @@ int runMatched(const bed::BedSpec& base, const std::vector<bed::GrainKind>& shap
   for (auto k : shapes) {
     bed::BedSpec s = withShape(base, k);
     bed::BedReport rep;
-    auto w = bed::prepareBed(s, rep, stderrProgress(s.layers));
+    auto w = bed::prepareBed(s, rep, stderrProgress(s));
     bed::writeBedFile(out + "/" + bed::grainKindName(k) + ".ilbed", *w, bedReportJson(s, rep));
     reps.push_back(rep);
     csv << bed::grainKindName(k) << "," << rep.grains << "," << rep.d_mean_m << "," << rep.packing << ","

@@ -14,7 +14,7 @@ std::string bedSpecJson(const bed::BedSpec& s);
 std::string bedReportJson(const bed::BedSpec& s, const bed::BedReport& r);
 
 /// Progress printer with elapsed time and an estimate of the time left, on stderr.
-bed::Progress stderrProgress(int layers);
+bed::Progress stderrProgress(const bed::BedSpec& spec);
 
 /// interlock bed: prepares, writes <out>/bed.ilbed, bed.json, profile.csv, heightmap.csv,
 /// section_packing.png, section_force.png and bed_*.vtk. Returns 0, or 5 if a layer missed.

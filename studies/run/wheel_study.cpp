@@ -86,7 +86,7 @@ std::string ensureBed(const WheelRunConfig& c, bool resume) {
   s.threads = c.threads;
   bed::BedReport rep;
   const bed::LayerCheckpoints ck{c.out_dir + "/bed.ilck", want, resume};
-  auto w = bed::prepareBed(s, rep, stderrProgress(s.layers), ck);
+  auto w = bed::prepareBed(s, rep, stderrProgress(s), ck);
   bed::writeBedFile(path, *w, bedReportJson(s, rep));
   util::writeFileAtomic(c.out_dir + "/bed.json", bedReportJson(s, rep) + "\n");
   fs::remove(ck.path);

@@ -315,6 +315,41 @@ TEST(BedPrepare, ResumedFromALayerCheckpointGivesTheSameBed) {
   std::remove(ck.c_str());
 }
 
+// Holding the grains well below the layer being settled (freeze_depth_d) is what makes a deep bed
+// affordable: layer k then costs about its own grains, not k layers' worth. The bed it gives must
+// be the bed the full procedure gives, within the procedure's own tolerance: every layer reached,
+// and the whole-bed packing, surface and coordination as close as the bounds below.
+TEST(BedPrepare, HoldingTheLowerLayersGivesTheSameBedWithinTheTolerance) {
+  BedSpec s = smallSpec(3, 0.60, 1);
+  BedReport full, held;
+  auto w_full = prepareBed(s, full);
+  s.freeze_depth_d = 1.0;
+  std::vector<std::string> said;
+  Progress p;
+  p.line = [&](const std::string& l) { said.push_back(l); };
+  auto w_held = prepareBed(s, held, p);
+  // Grains were held for layers 2 and 3, and none is held in the finished bed.
+  int holds = 0;
+  for (const auto& l : said) holds += l.find("held while it settles") != std::string::npos && l.find(": 0 grains") == std::string::npos;
+  EXPECT_EQ(holds, 2);
+  for (unsigned char f : w_held->state().fixed) EXPECT_EQ(f, 0);
+  ASSERT_EQ(held.layers.size(), 3u);
+  for (const auto& L : held.layers) EXPECT_TRUE(L.reached) << "layer " << L.layer << ": " << L.note;
+  // Within the procedure's tolerance in packing, a quarter grain in surface height, half a contact
+  // in coordination. (Beds from other seeds of this spec spread by 0.005 in packing and 0.17 in
+  // coordination: seeds 1-3 with all grains free gave 0.6024, 0.6019, 0.5975 and 5.31, 5.31, 5.15.)
+  std::printf("bed packing full %.4f held %.4f; surface [mm] %.2f %.2f; coordination %.2f %.2f\n", full.packing,
+              held.packing, 1e3 * full.surface_mean_m, 1e3 * held.surface_mean_m, full.coordination, held.coordination);
+  EXPECT_NEAR(held.packing, full.packing, s.tolerance);
+  EXPECT_NEAR(held.surface_mean_m, full.surface_mean_m, 0.25 * s.grain.size.d_m);
+  EXPECT_NEAR(held.coordination, full.coordination, 0.5);
+  // The finished bed is at rest after the release and the last settle.
+  const auto& st = w_held->state();
+  double mass = 0;
+  for (double m : st.mass) mass += m;
+  EXPECT_LT(w_held->kineticEnergy(), s.rest_energy * mass * 9.81 * s.grain.size.d_m);
+}
+
 TEST(BedPrepare, BadSpecNamesTheFieldAndTheFix) {
   BedSpec s = smallSpec(4, 0.6, 1);
   s.depth_m = 0.04;  // 10 mm layers of 8 mm grains

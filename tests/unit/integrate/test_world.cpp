@@ -290,6 +290,48 @@ TEST(WorldBookkeeping, EndedContactLeavesNoTangentialHistory) {
   EXPECT_LT(std::abs(w.planeLoad(0).force.x()), 1e-12 * Fz);
 }
 
+// Two held grains in contact keep that contact as it was, without evaluating it, and a held grain
+// released is at rest. Three spheres on the x axis without gravity: A and B pressed together by
+// delta, then both held while C slides along B's side (its friction torques B). While held, A
+// and B do not move, A's contact count and contact force stay what they were when held (A touches
+// only B), and when B is released it neither moves nor turns: the torque C applied during the
+// hold must not come back as spin (it used to accumulate in B's angular momentum).
+TEST(WorldBookkeeping, HeldGrainsKeepTheirContactAndAreReleasedAtRest) {
+  WorldConfig cfg;
+  cfg.gravity = Vec3::Zero();
+  World w(cfg);
+  const int m = w.addMaterial(elastic(1e7));
+  const double r = 0.01, delta = 1e-5;
+  const int s = w.addShape(Sphere(r));
+  Pose X;
+  X.position_m = Vec3(0, 0, 0);
+  const int a = w.addParticle(s, m, X);
+  X.position_m = Vec3(2 * r - delta, 0, 0);
+  const int b = w.addParticle(s, m, X);
+  // C grazes B's far side, moving along y.
+  X.position_m = Vec3(4 * r - 2 * delta, 0, 0);
+  const int c = w.addParticle(s, m, X, Vec3(0, 0.05, 0));
+  w.setTimeStep(1e-6);
+  w.step();  // the A-B contact forms
+  ASSERT_EQ(w.contactCounts()[a], 1);
+  w.setFixed(a), w.setFixed(b);
+  const Vec3 xa = w.state().x[a], xb = w.state().x[b];
+  w.step();
+  const double Fa = w.contactForceMagnitudes()[a];
+  EXPECT_GT(Fa, 0.0);
+  for (int k = 0; k < 200; ++k) {
+    w.step();
+    ASSERT_EQ(w.contactCounts()[a], 1) << "step " << k;
+    ASSERT_EQ(w.contactForceMagnitudes()[a], Fa) << "step " << k;
+  }
+  EXPECT_EQ(w.state().x[a], xa);
+  EXPECT_EQ(w.state().x[b], xb);
+  EXPECT_GT(w.contactCounts()[c], 0) << "C must have touched B while it was held";
+  w.setFixed(b, false);
+  EXPECT_EQ(w.state().v[b], Vec3::Zero());
+  EXPECT_EQ(w.state().omega(b), Vec3::Zero());
+}
+
 // A grain keeps as many wall contacts as it has. A sphere squeezed into a cubic cage, the box's
 // floor and four sides (planes) and a triangle-mesh lid, each face delta inside its surface,
 // touches all six at once; the dense table that wall contacts lived in until 2026-12-21 held four

@@ -258,6 +258,44 @@ Box3 interiorWindow(const BedSpec& spec, double z_lo, double z_hi) {
 }
 }  // namespace
 
+std::unique_ptr<World> tileBed(const World& bed, int nx, int ny, int threads) {
+  if (nx < 1 || ny < 1) throw std::invalid_argument("tileBed: copies along x and y must be >= 1");
+  int x1 = -1, y1 = -1;
+  for (int p = 0; p < bed.numPlanes(); ++p) {
+    const std::string& name = bed.plane(p).name;
+    if (name == "x1") x1 = p;
+    if (name == "y1") y1 = p;
+    if (name != "floor" && name != "x0" && name != "x1" && name != "y0" && name != "y1")
+      throw std::invalid_argument("tileBed: wall '" + name + "' is not one of a bed box's (floor, x0, x1, y0, y1)");
+  }
+  if (x1 < 0 || y1 < 0 || bed.numMeshes() > 0)
+    throw std::invalid_argument("tileBed: the bed needs its box's x1 and y1 walls and no mesh walls");
+  const double L = bed.plane(x1).X.position_m.x(), W = bed.plane(y1).X.position_m.y();
+  WorldConfig wc = bed.config();
+  wc.threads = threads;
+  auto w = std::make_unique<World>(wc);
+  for (int k = 0; k < bed.numShapes(); ++k) w->addShape(bed.shape(k));
+  for (int m = 0; m < bed.numMaterials(); ++m) w->addMaterial(bed.material(m));
+  for (int p = 0; p < bed.numPlanes(); ++p) {
+    PlaneWall pw = bed.plane(p);
+    if (p == x1) pw.X.position_m.x() = nx * L;
+    if (p == y1) pw.X.position_m.y() = ny * W;
+    w->addPlane(pw);
+  }
+  w->setTimeStep(bed.dt());
+  const auto& s = bed.state();
+  for (int iy = 0; iy < ny; ++iy)
+    for (int ix = 0; ix < nx; ++ix)
+      for (int i = 0; i < static_cast<int>(s.size()); ++i) {
+        Pose X;
+        X.position_m = s.x[i] + Vec3(ix * L, iy * W, 0);
+        X.orientation = s.q[i];
+        const int j = w->addParticle(s.shape[i], s.material[i], X, s.v[i], s.omega(i));
+        if (s.fixed[i]) w->setFixed(j);
+      }
+  return w;
+}
+
 HeightMap bedHeightMap(const World& w, const BedSpec& spec) {
   const double d = spec.grain.size.d_m;
   const int nx = std::max(2, static_cast<int>(spec.length_m / d)), ny = std::max(2, static_cast<int>(spec.width_m / d));

@@ -138,6 +138,15 @@ long settle(World& w, const BedSpec& spec, const Progress& prog = {});
 /// The layered closed loop. The returned world has every grain at run_friction.
 std::unique_ptr<World> prepareBed(const BedSpec& spec, BedReport& report, const Progress& prog = {},
                                   const LayerCheckpoints& ck = {});
+/// nx x ny copies of a prepared bed side by side, in a box nx times as long and ny times as wide:
+/// a settled column tiled to a full-size floor, for measuring the cost of a full-size run when
+/// preparing the full box is too slow. The box is the bed's (walls named floor, x0, x1, y0, y1,
+/// as makeBedBox makes them): x1 and y1 move out, the others stay. Shapes, materials, the time
+/// step and each grain's position, orientation, velocity and angular velocity are copied (copy
+/// (ix, iy) shifted by (ix L, iy W)); contact histories are not, so tangential springs start
+/// from zero. The copies' wall layers meet at the seams: a seam is looser than the bulk.
+/// Throws std::invalid_argument if the bed's walls are not such a box.
+std::unique_ptr<World> tileBed(const World& bed, int nx, int ny, int threads = 1);
 /// The bed's surface height map: cells of one grain size over the whole box floor.
 HeightMap bedHeightMap(const World& w, const BedSpec& spec);
 /// Its mean over the interior (cell centres one grain size or more from the side walls) [m].

@@ -20,6 +20,11 @@ BedSpec presetBed(const std::string& name) {
     s.length_m = 1.0, s.width_m = 0.4, s.depth_m = 0.22;
     s.layers = 7;
     s.tolerance = 0.005;
+    // Hold the grains more than ~one layer (31 mm, 4.9 d) below each new layer: on a 0.1 x 0.1 m
+    // column of this bed it gave the full procedure's bed (bulk packing 0.6313 vs 0.6311,
+    // surface within 0.01 mm, every layer reached) in 1,582 s instead of 2,687 s
+    // (docs/beds.md, "Holding the layers below").
+    s.freeze_depth_d = 5;
   } else if (name == "quick") {
     s.grain.size.d_m = s.grain.trisphereEquivalentDiameter(9e-3);
     s.length_m = 0.46, s.width_m = 0.22, s.depth_m = 0.06;

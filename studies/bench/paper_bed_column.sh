@@ -10,14 +10,16 @@
 # settled (free grains only, and all), the layers' packings and the bulk packing, surface and
 # coordination, and the projection of the full bed:
 #   grain-steps of the column x (paper grains / column grains) x the paper scale's cost per
-#   grain-step, taken from studies/bench/paper_cost.sh's settled stand-in (its bed stage: 387,667
-#   grains settling from a lattice column, wall time over grain-steps, so deposit, measurement
-#   and the 1.35 GB write are inside it);
+#   grain-step while settling, measured here on the paper bed's first layer over the full floor
+#   (55,381 grains deposited and settled once at the settling friction, COST_THREADS threads:
+#   wall time over grains x steps, so deposit and writing are inside it);
 # for the held variant, its free grains' steps plus its held grains' steps weighted by what a held
 # grain costs relative to a free one, measured on the column: the held run's wall time less its
 # free grain-steps at the full run's cost per grain-step, over its held grain-steps at that cost.
+# The settled-bed cost of a wheel run at full size is studies/bench/paper_cost.sh's; PAPER_COST
+# names its JSON so that the summary carries both.
 # usage: studies/bench/paper_bed_column.sh [OUT=out/paper-column] [SIDE_M=0.1] [THREADS=2] [FREEZE_D=5]
-#        [RUNS=1] [PAPER_COST=out/paper-cost/paper_cost.json]
+#        [RUNS=1] [PAPER_COST=out/paper-cost/paper_cost.json] [COST_THREADS=2]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 OUT=${1:-out/paper-column}
@@ -26,6 +28,7 @@ T=${3:-2}
 F=${4:-5}
 RUNS=${5:-1}
 COST=${6:-out/paper-cost/paper_cost.json}
+CT=${7:-2}
 CLI=${CLI:-./build/studies/interlock}
 mkdir -p "$OUT"
 cat /proc/cpuinfo | grep -m1 "model name" | sed 's/^.*: /machine: /' > "$OUT/machine.txt"
@@ -42,18 +45,39 @@ for r in $(seq 1 "$RUNS"); do
   # Alternated: full first on odd runs, held first on even ones.
   order="full held"; [ $((r % 2)) -eq 0 ] && order="held full"
   for v in $order; do
+    # A finished run (its report and its time written) is kept: a stopped script picks up here.
+    if [ -f "$OUT/$v-$r/bed.json" ] && [ -f "$OUT/$v-$r.time" ] && cmp -s "$OUT/$v.yaml" "$OUT/$v-$r/config.yaml" 2>/dev/null; then
+      echo "$v run $r: kept from an earlier run of this script"; continue
+    fi
     rm -rf "$OUT/$v-$r"
     rc=0
     /usr/bin/time -f "%e %M" -o "$OUT/$v-$r.time" $CLI bed "$OUT/$v.yaml" --out "$OUT/$v-$r" --threads "$T" \
       2> "$OUT/$v-$r.log" || rc=$?
     # exit 5: a layer missed the target; the bed is still written and reported (see its log)
     [ $rc -eq 0 ] || [ $rc -eq 5 ] || { tail -20 "$OUT/$v-$r.log"; exit $rc; }
+    cp "$OUT/$v.yaml" "$OUT/$v-$r/config.yaml"
     echo "$v run $r: $(cat "$OUT/$v-$r.time") (wall s, peak kB)"
   done
 done
-python3 - "$OUT" "$RUNS" "$COST" <<'EOF'
+# The paper scale's settling cost: its first layer over the whole floor, deposited and settled once.
+cat > "$OUT/layer1.yaml" <<EOF
+preset: paper
+bed: {name: paper-layer1, layers: 1, depth_m: 0.0314285714, closed_loop: false}
+EOF
+if [ -f "$OUT/layer1/bed.json" ] && [ -f "$OUT/layer1.time" ] && cmp -s "$OUT/layer1.yaml" "$OUT/layer1/config.yaml"; then
+  echo "layer 1 over the full floor: kept from an earlier run of this script"
+else
+  rm -rf "$OUT/layer1"
+  rc=0
+  /usr/bin/time -f "%e %M" -o "$OUT/layer1.time" $CLI bed "$OUT/layer1.yaml" --out "$OUT/layer1" --threads "$CT" \
+    2> "$OUT/layer1.log" || rc=$?
+  [ $rc -eq 0 ] || [ $rc -eq 5 ] || { tail -20 "$OUT/layer1.log"; exit $rc; }
+  cp "$OUT/layer1.yaml" "$OUT/layer1/config.yaml"
+  echo "layer 1 over the full floor: $(cat "$OUT/layer1.time") (wall s, peak kB)"
+fi
+python3 - "$OUT" "$RUNS" "$COST" "$CT" <<'EOF'
 import json, os, re, statistics, sys
-out, runs, cost_path = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+out, runs, cost_path, cost_threads = sys.argv[1], int(sys.argv[2]), sys.argv[3], int(sys.argv[4])
 PAPER_GRAINS_PER_LAYER = 55381  # bed/presets.cpp's paper box: BedSpec::grainsPerLayer
 def parse(v, r):
     log = open(f"{out}/{v}-{r}.log").read()
@@ -82,22 +106,27 @@ summary["column"] = {
                                     (f["wall_s"] / f["grain_steps_all"] * (h["grain_steps_all"] - h["grain_steps_free"])))
                                 if h["grain_steps_all"] > h["grain_steps_free"] else None,
 }
+l1_log = open(f"{out}/layer1.log").read()
+m = re.search(r"settled (\d+) grains in (\d+) steps", l1_log)
+l1_wall, l1_rss = map(float, open(f"{out}/layer1.time").read().split()[-2:])
+c = 1e6 * l1_wall / (int(m.group(1)) * int(m.group(2)))
+rho = summary["column"]["held_grain_cost_relative"] or 0.0
+full_gs = f["grain_steps_all"] * scale
+held_gs = (h["grain_steps_free"] + rho * (h["grain_steps_all"] - h["grain_steps_free"])) * scale
+summary["paper_layer1"] = {"grains": int(m.group(1)), "steps": int(m.group(2)), "wall_s": l1_wall,
+                           "peak_rss_mb": l1_rss / 1024, "threads": cost_threads, "us_per_grain_step": c}
+summary["projection"] = {
+    "us_per_grain_step_settling": c, "threads": cost_threads,
+    "full_procedure_h": full_gs * c * 1e-6 / 3600, "held_h": held_gs * c * 1e-6 / 3600,
+    "held_if_held_grains_cost_as_much_as_free_h": h["grain_steps_all"] * scale * c * 1e-6 / 3600,
+    "note": "column grain-steps x paper/column grains x the paper layer 1 settling cost per grain-step; "
+            "held grains weighted by their relative cost measured on the column"}
 if os.path.exists(cost_path):
     pc = json.load(open(cost_path))
-    c = pc.get("standin_bed", {}).get("us_per_grain_step")
-    if c:
-        rho = summary["column"]["held_grain_cost_relative"] or 0.0
-        full_gs = f["grain_steps_all"] * scale
-        held_gs = (h["grain_steps_free"] + rho * (h["grain_steps_all"] - h["grain_steps_free"])) * scale
-        summary["projection"] = {
-            "cost_source": cost_path, "us_per_grain_step_paper_scale": c,
-            "full_procedure_h": full_gs * c * 1e-6 / 3600, "held_h": held_gs * c * 1e-6 / 3600,
-            "note": "column grain-steps x paper/column grains x the settled stand-in's cost per grain-step; "
-                    "held grains weighted by their cost measured on the column"}
-else:
-    summary["projection"] = f"no {cost_path}: run studies/bench/paper_cost.sh first for the paper scale's cost"
+    summary["wheel_run"] = {k: pc.get(k) for k in ("bed_file", "grains", "s_per_step", "us_per_grain_step",
+                                                   "projected_run_h", "peak_rss_mb")}
 json.dump(summary, open(f"{out}/paper_bed_column.json", "w"), indent=1)
-print(json.dumps({k: summary[k] for k in ("machine", "paper_over_column", "column", "projection")}, indent=1))
+print(json.dumps({k: summary.get(k) for k in ("machine", "paper_over_column", "column", "paper_layer1", "projection", "wheel_run")}, indent=1))
 for v in ("full", "held"):
     for i, x in enumerate(res[v], 1):
         print(f"{v} run {i}: wall {x['wall_s']:.0f} s, bed packing {x['packing']:.4f}, surface {1e3*x['surface_mean_m']:.2f} mm, "

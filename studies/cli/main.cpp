@@ -185,6 +185,13 @@ int main(int argc, char** argv) {
   auto* bi = app.add_subcommand("bed-info", "check a bed file and print its metadata");
   std::string bed_file;
   bi->add_option("FILE", bed_file, "bed file (.ilbed)")->required();
+  auto* bt = app.add_subcommand("bed-tile", "copies of a prepared bed side by side: a settled column tiled to a full-size floor");
+  std::string tile_in, tile_out = "out/bed-tiled";
+  int tile_nx = 1, tile_ny = 1;
+  bt->add_option("FILE", tile_in, "bed file (.ilbed) to tile")->required();
+  bt->add_option("--nx", tile_nx, "copies along x (the wheel's travel)")->check(CLI::Range(1, 1000));
+  bt->add_option("--ny", tile_ny, "copies along y")->check(CLI::Range(1, 1000));
+  bt->add_option("--out", tile_out, "output folder (bed.ilbed, bed.json)")->default_str("out/bed-tiled");
 
   auto* wh = app.add_subcommand("wheel", "single-wheel rig: one run or a slip sweep on one bed (the main job)");
   std::string wh_cfg, wh_preset, wh_out;
@@ -524,6 +531,7 @@ int main(int argc, char** argv) {
                 << ", \"state_hash\": \"" << std::hex << b.world->stateHash() << std::dec << "\"}\n";
       return 0;
     }
+    if (*bt) return studies::runBedTile(tile_in, tile_nx, tile_ny, tile_out);
     if (*sh) {
       const ConvexPolyhedron P = readPolyhedronFile(shape_file, scale);
       const MassProperties mp = P.massProperties(density);

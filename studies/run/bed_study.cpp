@@ -99,6 +99,39 @@ bed::Progress stderrProgress(const bed::BedSpec& spec) {
   return p;
 }
 
+int runBedTile(const std::string& in, int nx, int ny, const std::string& out) {
+  const auto b = bed::readBedFile(in, 1);
+  json meta;
+  try {
+    meta = json::parse(b.meta);
+    (void)meta.at("spec").at("length_m").get<double>(), (void)meta.at("spec").at("width_m").get<double>();
+    (void)meta.at("spec").at("grains_per_layer").get<int>();
+  } catch (const std::exception&) {
+    throw std::invalid_argument(in + ": its metadata has no bed spec (spec.length_m, width_m, grains_per_layer); "
+                                "tile a bed written by interlock bed");
+  }
+  std::unique_ptr<World> w;
+  try {
+    w = bed::tileBed(*b.world, nx, ny);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(in + ": " + e.what() + "; tile a bed written by interlock bed");
+  }
+  auto& sp = meta["spec"];
+  sp["length_m"] = nx * sp["length_m"].get<double>();
+  sp["width_m"] = ny * sp["width_m"].get<double>();
+  sp["grains_per_layer"] = nx * ny * sp["grains_per_layer"].get<int>();
+  sp["name"] = sp.value("name", std::string("bed")) + "-tiled";
+  meta["tiled"] = {{"from", in}, {"nx", nx}, {"ny", ny},
+                   {"note", "copies of one prepared bed side by side; the report is the copied bed's; contact "
+                            "histories start afresh; the seams are the copies' wall layers"}};
+  std::filesystem::create_directories(out);
+  bed::writeBedFile(out + "/bed.ilbed", *w, meta.dump(2));
+  util::writeFileAtomic(out + "/bed.json", meta.dump(2) + "\n");
+  std::printf("wrote %s/bed.ilbed: %zu grains, %g x %g m\n", out.c_str(), w->state().size(), sp["length_m"].get<double>(),
+              sp["width_m"].get<double>());
+  return 0;
+}
+
 int runBed(const bed::BedSpec& spec, const std::string& out, bool resume) {
   std::filesystem::create_directories(out);
   std::cerr << "interlock bed '" << spec.name << "': " << spec.layers << " layers of " << spec.grainsPerLayer() << " "

@@ -15,6 +15,9 @@ std::string bedReportJson(const bed::BedSpec& s, const bed::BedReport& r);
 
 /// Progress printer with elapsed time and an estimate of the time left, on stderr.
 bed::Progress stderrProgress(const bed::BedSpec& spec);
+/// `interlock bed-tile`: nx x ny copies of the bed file `in` (bed::tileBed) written to out/bed.ilbed
+/// and out/bed.json, the metadata's spec widened to the tiled box and marked "tiled".
+int runBedTile(const std::string& in, int nx, int ny, const std::string& out);
 
 /// interlock bed: prepares, writes <out>/bed.ilbed, bed.json, profile.csv, heightmap.csv,
 /// section_packing.png, section_force.png and bed_*.vtk. Returns 0, or 5 if a layer missed.

@@ -350,6 +350,47 @@ TEST(BedPrepare, HoldingTheLowerLayersGivesTheSameBedWithinTheTolerance) {
   EXPECT_LT(w_held->kineticEnergy(), s.rest_energy * mass * 9.81 * s.grain.size.d_m);
 }
 
+// A tiled bed is the bed, copied: copy (ix, iy) is every grain shifted by (ix L, iy W) with its
+// orientation and velocity, the far walls moved out, and the seams (where the copies' wall layers
+// meet) add no overlap deeper than the bed already had: a grain lies against its wall with a
+// micrometre overlap at most, so two copies' grains meet with about twice that.
+TEST(BedTile, CopiesAreTheBedShiftedByItsBoxAndTheSeamsAddNoDeepOverlap) {
+  BedSpec s = smallSpec(1, 0.6, 1);
+  auto bed = makeBedBox(s);
+  const int mat = bed->addMaterial(bed->material(0));
+  depositGrains(*bed, s, s.grainsPerLayer(), 0.5 * s.grain.size.d_m, mat, 5);
+  bed->step(6000);  // the lattice has fallen onto the floor and against the walls
+  const int n = static_cast<int>(bed->state().size());
+  const int nx = 3, ny = 2;
+  auto t = tileBed(*bed, nx, ny, 2);
+  ASSERT_EQ(static_cast<int>(t->state().size()), nx * ny * n);
+  EXPECT_EQ(t->dt(), bed->dt());
+  for (int iy = 0, j = 0; iy < ny; ++iy)
+    for (int ix = 0; ix < nx; ++ix)
+      for (int i = 0; i < n; ++i, ++j) {
+        ASSERT_EQ(t->state().x[j], bed->state().x[i] + Vec3(ix * s.length_m, iy * s.width_m, 0)) << j;
+        // addParticle normalises the orientation: equal to the last bits of a unit quaternion.
+        ASSERT_TRUE(t->state().q[j].isApprox(bed->state().q[i], 1e-15)) << j;
+        ASSERT_EQ(t->state().v[j], bed->state().v[i]) << j;
+        ASSERT_EQ(t->state().material[j], bed->state().material[i]) << j;
+      }
+  for (int p = 0; p < t->numPlanes(); ++p) {
+    const auto& w = t->plane(p);
+    if (w.name == "x1") EXPECT_EQ(w.X.position_m.x(), nx * s.length_m);
+    if (w.name == "y1") EXPECT_EQ(w.X.position_m.y(), ny * s.width_m);
+    if (w.name != "x1" && w.name != "y1") EXPECT_EQ(w.X.position_m, bed->plane(p).X.position_m) << w.name;
+  }
+  bed->step();
+  t->step();
+  EXPECT_LE(t->maxOverlapFraction(), std::max(1.01 * bed->maxOverlapFraction(), 1e-3));
+  // Not a bed box: refused with what it needs.
+  World other;
+  PlaneWall lid;
+  lid.name = "lid";
+  other.addPlane(lid);
+  EXPECT_THROW(tileBed(other, 2, 2), std::invalid_argument);
+}
+
 TEST(BedPrepare, BadSpecNamesTheFieldAndTheFix) {
   BedSpec s = smallSpec(4, 0.6, 1);
   s.depth_m = 0.04;  // 10 mm layers of 8 mm grains

@@ -205,6 +205,9 @@ struct World::Impl {
   // (state() is writable) would escape `travel`, so it clears every pair's certificate.
   std::vector<Vec3> x_end;
   std::vector<Quat> q_end;
+  // A rebuild zeroes every pair's wrench (carveForces), held pairs' too: the next force
+  // evaluation computes the pairs of two held grains once more, so their wrenches stay whole.
+  bool held_wrenches_zeroed = true;
   bool track_travel = false;
   size_t tracked_n = static_cast<size_t>(-1);  // the grain count track_travel was decided for
   double skin = 0;
@@ -572,6 +575,7 @@ void World::rebuildNeighbours() {
   // Per-particle pair lists in pair order: the force sum then runs in parallel over particles
   // and still adds each particle's terms in one fixed order (bit-identical at any thread count).
   I.carveForces(n, cfg_.threads);
+  I.held_wrenches_zeroed = true;
   ++rebuilds_;
 }
 
@@ -639,6 +643,7 @@ void World::computeForces() {
   const int npc = (np + Impl::kPairChunk - 1) / Impl::kPairChunk;
   I.pair_worst.resize(npc);
   const double tp0 = omp_get_wtime();
+  const bool held_fresh = I.held_wrenches_zeroed;
 #pragma omp parallel num_threads(cfg_.threads)
   {
   Manifold m;  // one per thread, cleared per pair (not re-initialised: nine contacts' worth)
@@ -659,8 +664,9 @@ void World::computeForces() {
     // Two held grains (a settled bed's lower layers while the next one settles, bed/prepare.hpp):
     // neither moves, so their contact would return what it returned when they were held (zero
     // relative velocity: no damping, no tangential increment). Its history, contact count and
-    // wrench are kept as they are, so releasing the grains picks the contact up unchanged.
-    if (hi.fixed && hj.fixed) continue;
+    // wrench are kept as they are, so releasing the grains picks the contact up unchanged. After a
+    // list rebuild, which zeroes the wrenches, such a pair is computed once (held_fresh).
+    if (hi.fixed && hj.fixed && !held_fresh) continue;
     // Most listed pairs are not in contact (the skin): touch their memory as little as possible.
     // A pair holds history exactly when it touched last step (untouched slots are cleared at the
     // end of each step), so pairs that did not touch skip their slots' cache lines entirely.
@@ -742,6 +748,7 @@ void World::computeForces() {
   }
   }
   const double tp1 = omp_get_wtime();
+  I.held_wrenches_zeroed = false;
   prof_.pairs += tp1 - tp0;
   // Per particle, in parallel: gravity, then its pair terms in pair order, then its walls.
   // Each particle owns its sums and wall slots: bit-identical whatever the thread count.
@@ -1381,6 +1388,9 @@ std::unique_ptr<World> World::load(binio::Reader& r, int threads) {
   std::uninitialized_copy(contacts.begin(), contacts.end(), I.pair_contacts.begin());
   I.carveForces(static_cast<int>(n), W->cfg_.threads);
   std::copy(pair_out.begin(), pair_out.end(), I.pair_out.begin());
+  // The saved wrenches are whole (a world is saved between steps, after its force evaluation),
+  // so held pairs are not computed again, as in the run that saved it.
+  I.held_wrenches_zeroed = false;
   W->ready_ = true;
   return W;
 }

@@ -41,40 +41,32 @@ bed: {name: paper-column-$v, length_m: $SIDE, width_m: $SIDE}
 run: {freeze_depth_d: $fd}
 EOF
 done
+# One preparation: NAME (its folder under OUT), CONFIG, THREADS. A finished one (its report and its
+# time written, from the same config) is kept: a stopped script picks up where it was.
+prepare() {
+  local name=$1 cfg=$2 threads=$3 rc=0
+  if [ -f "$OUT/$name/bed.json" ] && [ -f "$OUT/$name.time" ] && cmp -s "$cfg" "$OUT/$name/config.yaml"; then
+    echo "$name: kept from an earlier run of this script"; return
+  fi
+  rm -rf "$OUT/$name"
+  /usr/bin/time -f "%e %M" -o "$OUT/$name.time" $CLI bed "$cfg" --out "$OUT/$name" --threads "$threads" \
+    2> "$OUT/$name.log" || rc=$?
+  # exit 5: a layer missed the target; the bed is still written and reported (see its log)
+  [ $rc -eq 0 ] || [ $rc -eq 5 ] || { tail -20 "$OUT/$name.log"; exit $rc; }
+  cp "$cfg" "$OUT/$name/config.yaml"
+  echo "$name: $(cat "$OUT/$name.time") (wall s, peak kB)"
+}
 for r in $(seq 1 "$RUNS"); do
   # Alternated: full first on odd runs, held first on even ones.
   order="full held"; [ $((r % 2)) -eq 0 ] && order="held full"
-  for v in $order; do
-    # A finished run (its report and its time written) is kept: a stopped script picks up here.
-    if [ -f "$OUT/$v-$r/bed.json" ] && [ -f "$OUT/$v-$r.time" ] && cmp -s "$OUT/$v.yaml" "$OUT/$v-$r/config.yaml" 2>/dev/null; then
-      echo "$v run $r: kept from an earlier run of this script"; continue
-    fi
-    rm -rf "$OUT/$v-$r"
-    rc=0
-    /usr/bin/time -f "%e %M" -o "$OUT/$v-$r.time" $CLI bed "$OUT/$v.yaml" --out "$OUT/$v-$r" --threads "$T" \
-      2> "$OUT/$v-$r.log" || rc=$?
-    # exit 5: a layer missed the target; the bed is still written and reported (see its log)
-    [ $rc -eq 0 ] || [ $rc -eq 5 ] || { tail -20 "$OUT/$v-$r.log"; exit $rc; }
-    cp "$OUT/$v.yaml" "$OUT/$v-$r/config.yaml"
-    echo "$v run $r: $(cat "$OUT/$v-$r.time") (wall s, peak kB)"
-  done
+  for v in $order; do prepare "$v-$r" "$OUT/$v.yaml" "$T"; done
 done
 # The paper scale's settling cost: its first layer over the whole floor, deposited and settled once.
 cat > "$OUT/layer1.yaml" <<EOF
 preset: paper
 bed: {name: paper-layer1, layers: 1, depth_m: 0.0314285714, closed_loop: false}
 EOF
-if [ -f "$OUT/layer1/bed.json" ] && [ -f "$OUT/layer1.time" ] && cmp -s "$OUT/layer1.yaml" "$OUT/layer1/config.yaml"; then
-  echo "layer 1 over the full floor: kept from an earlier run of this script"
-else
-  rm -rf "$OUT/layer1"
-  rc=0
-  /usr/bin/time -f "%e %M" -o "$OUT/layer1.time" $CLI bed "$OUT/layer1.yaml" --out "$OUT/layer1" --threads "$CT" \
-    2> "$OUT/layer1.log" || rc=$?
-  [ $rc -eq 0 ] || [ $rc -eq 5 ] || { tail -20 "$OUT/layer1.log"; exit $rc; }
-  cp "$OUT/layer1.yaml" "$OUT/layer1/config.yaml"
-  echo "layer 1 over the full floor: $(cat "$OUT/layer1.time") (wall s, peak kB)"
-fi
+prepare layer1 "$OUT/layer1.yaml" "$CT"
 python3 - "$OUT" "$RUNS" "$COST" "$CT" <<'EOF'
 import json, os, re, statistics, sys
 out, runs, cost_path, cost_threads = sys.argv[1], int(sys.argv[2]), sys.argv[3], int(sys.argv[4])

@@ -327,6 +327,14 @@ TEST(WorldBookkeeping, HeldGrainsKeepTheirContactAndAreReleasedAtRest) {
   EXPECT_EQ(w.state().x[a], xa);
   EXPECT_EQ(w.state().x[b], xb);
   EXPECT_GT(w.contactCounts()[c], 0) << "C must have touched B while it was held";
+  // A list rebuild while they are held (C sent far off) keeps their contact whole: a rebuild
+  // clears every pair's stored force, so the held pair is computed once more.
+  const int builds = w.neighbourRebuilds();
+  w.state().x[c].x() += 0.05;
+  w.step();
+  ASSERT_GT(w.neighbourRebuilds(), builds);
+  EXPECT_EQ(w.contactCounts()[a], 1);
+  EXPECT_NEAR(w.contactForceMagnitudes()[a], Fa, 1e-12 * Fa);
   w.setFixed(b, false);
   EXPECT_EQ(w.state().v[b], Vec3::Zero());
   EXPECT_EQ(w.state().omega(b), Vec3::Zero());

@@ -134,7 +134,10 @@ inline laws::NormalResponse normalPart(const ContactModel& model, const laws::Pa
 
 /// The composed interaction of one contact c (normal A -> B, depth, point) between bodies A and
 /// B with effective Hertz radius R [m], over a step dt [s]; updates h.
-inline Wrench interact(const Contact& c, const Body& A, const Body& B, double R, const laws::PairParams& pp,
+/// Always inlined: GCC at -O3 kept it out of line in the pair loop (too large by its measure), so
+/// every contact passed both Body records through memory and the loop spilled its registers
+/// around the call. Inlining changes no result (no FMA contraction in the baseline x86-64 build).
+[[gnu::always_inline]] inline Wrench interact(const Contact& c, const Body& A, const Body& B, double R, const laws::PairParams& pp,
                        const ContactModel& model, double dt, History& h) {
   const Vec3& n = c.normal;
   const double delta = c.depth_m;

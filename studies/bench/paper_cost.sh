@@ -24,18 +24,18 @@ T=${4:-2}
 SETTLE_S=${5:-0.01}
 CLI=${CLI:-./build/studies/interlock}  # CLI=path runs another build (e.g. a copy kept while build/ changes)
 mkdir -p "$OUT"
-cat > "$OUT/bed.yaml" <<EOF
-preset: paper
-bed: {name: paper-standin, closed_loop: false, layers: 1}
-run: {max_settle_time_s: $SETTLE_S}
-EOF
 BED=${BED:-}
 BED_FILE=bed/bed.ilbed  # relative to $OUT, where wheel.yaml lives
 if [ -n "$BED" ]; then
   [ -f "$BED" ] || { echo "paper_cost: BED=$BED: no such bed file" >&2; exit 2; }
   BED_FILE=$(realpath "$BED")
-  rm -f "$OUT/bed.time" "$OUT/bed.log"  # no stand-in of this script's making
+  rm -f "$OUT/bed.time" "$OUT/bed.log" "$OUT/bed.yaml"  # no stand-in of this script's making
 elif [ ! -f "$OUT/bed/bed.ilbed" ]; then
+  cat > "$OUT/bed.yaml" <<EOF
+preset: paper
+bed: {name: paper-standin, closed_loop: false, layers: 1}
+run: {max_settle_time_s: $SETTLE_S}
+EOF
   /usr/bin/time -f "%e %M" -o "$OUT/bed.time" $CLI bed "$OUT/bed.yaml" --out "$OUT/bed" --threads "$T" 2> "$OUT/bed.log" || {
     rc=$?; [ $rc -eq 5 ] || exit $rc; }  # exit 5: the (loose) layer missed the target packing: expected
 fi

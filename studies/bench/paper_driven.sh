@@ -17,6 +17,8 @@ T=${3:-2}
 RAMP_S=${4:-0.02}
 CLI=${CLI:-./build/studies/interlock}
 BED=${BED:-}
+# The rig advances 100 steps at a time and stops at the first multiple of 100 past the asked step.
+[ $((STEPS % 100)) -eq 0 ] && [ "$STEPS" -gt 0 ] || { echo "paper_driven: STEPS=$STEPS must be a positive multiple of 100" >&2; exit 2; }
 [ -n "$BED" ] && [ -f "$BED" ] || { echo "paper_driven: set BED=path/bed.ilbed (a full-size bed; BED='$BED' is not a file)" >&2; exit 2; }
 mkdir -p "$OUT"
 cat > "$OUT/wheel.yaml" <<EOF

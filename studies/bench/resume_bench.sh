@@ -21,6 +21,8 @@ MORE=${5:-1000}
 RUNS=${6:-2}
 OUT=${7:-out/resume-bench}
 [ "$RUNS" -ge 2 ] || { echo "resume_bench.sh: RUNS must be at least 2" >&2; exit 2; }
+# The rig advances 100 steps at a time and stops at the first multiple of 100 past the asked step.
+[ $((MORE % 100)) -eq 0 ] && [ "$MORE" -gt 0 ] || { echo "resume_bench.sh: MORE=$MORE must be a positive multiple of 100" >&2; exit 2; }
 for b in "$OLD" "$NEW"; do [ -x "$b" ] || { echo "resume_bench.sh: $b is not an executable" >&2; exit 2; }; done
 ck=$(ls "$CASE"/*/checkpoint.ilck 2>/dev/null | head -1)
 [ -n "$ck" ] || { echo "resume_bench.sh: no */checkpoint.ilck under $CASE (stop a run with --stop-after-steps first)" >&2; exit 2; }

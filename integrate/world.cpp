@@ -168,8 +168,10 @@ struct World::Impl {
     C = {reinterpret_cast<int*>(b), np};
   }
   // The force region's arrays for the current list, the wrenches zero (a checkpoint writes every
-  // one, touching or not) and the per-grain lists built.
+  // one, touching or not) and the per-grain lists built. Held pairs' wrenches are zeroed too, so
+  // the next force evaluation computes them once (held_wrenches_zeroed).
   void carveForces(int n, int threads) {
+    held_wrenches_zeroed = true;
     const size_t np = pairs.size();
     std::byte* b = force_mem.room(forceBytes(np));
     pair_out = {reinterpret_cast<interaction::Wrench*>(b), np};
@@ -205,8 +207,9 @@ struct World::Impl {
   // (state() is writable) would escape `travel`, so it clears every pair's certificate.
   std::vector<Vec3> x_end;
   std::vector<Quat> q_end;
-  // A rebuild zeroes every pair's wrench (carveForces), held pairs' too: the next force
-  // evaluation computes the pairs of two held grains once more, so their wrenches stay whole.
+  // Set where every pair's wrench is zeroed (carveForces: a rebuild, a load), held pairs' too: the
+  // next force evaluation computes the pairs of two held grains once more, so their wrenches stay
+  // whole. A load that copies the saved wrenches back clears it.
   bool held_wrenches_zeroed = true;
   bool track_travel = false;
   size_t tracked_n = static_cast<size_t>(-1);  // the grain count track_travel was decided for
@@ -575,7 +578,6 @@ void World::rebuildNeighbours() {
   // Per-particle pair lists in pair order: the force sum then runs in parallel over particles
   // and still adds each particle's terms in one fixed order (bit-identical at any thread count).
   I.carveForces(n, cfg_.threads);
-  I.held_wrenches_zeroed = true;
   ++rebuilds_;
 }
 

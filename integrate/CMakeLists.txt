@@ -5,6 +5,6 @@ target_link_libraries(interlock_integrate PUBLIC interlock_contact OpenMP::OpenM
 # must keep: the call is not pure, so two sqrt(R delta) of one contact are not known equal, and
 # registers are spilled around it. sqrt is correctly rounded either way, so this changes no result
 # (the state hashes and the paper case's checkpoints are the same bytes); nothing here reads errno.
-# It did not change which sin/cos pairs GCC merges into sincos, which would move bits
-# (docs/engine.md, "The contact law inlined").
+# (The rotation's sin and cos, whose sincos merging once moved bits, are no longer libm's for a
+# DEM step's angles: integrate/rotation.hpp, sinCosSmall.)
 target_compile_options(interlock_integrate PRIVATE -fno-math-errno)

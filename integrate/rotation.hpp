@@ -62,9 +62,11 @@ inline Quat rotateFree(const Quat& q, const Vec3& L_W, const Vec3& inv_I, double
   //  - the turn's quaternion is dq = (cos(phi/2), sin(phi/2) e_k), and qq dq written out is
   //    (w c - s v_k, w s e_k + c v + s v x e_k): with a = k+1, b = k+2 (mod 3),
   //    (v x e_k) has v_b at a, -v_a at b and 0 at k;
-  //  - the fixed world L seen from the turned body is R(-phi, e_k) Lb, whose cos(phi) and
-  //    sin(-phi) come from the half angle's by the double-angle formulas, so both are the same
-  //    turn: 1 - 2 s^2 and -2 s c (no cancellation: s^2 <= 4e-3 where the polynomial is used).
+  //  - the fixed world L seen from the turned body is R(-phi, e_k) Lb, with sin(-phi) and
+  //    cos(-phi) evaluated at -phi, as libm's were. (From the half angle's by the double-angle
+  //    formulas, 2 s c and 1 - 2 s^2, they would save one evaluation, but 2 s c is another double
+  //    than sin(phi) in ~30 % of angles: bits moved in longer runs. Evaluated directly, they are
+  //    glibc's own bits for every angle below 1e-3 rad sampled; docs/engine.md.)
   auto sub = [&](int k, double t) {
     const double phi = t * Lb[k] * inv_I[k];  // rad
     if (phi == 0) return;
@@ -75,7 +77,8 @@ inline Quat rotateFree(const Quat& q, const Vec3& L_W, const Vec3& inv_I, double
     qq.vec()[k] = half.c * vk + w * half.s;
     qq.vec()[a] = half.c * va + half.s * vb;
     qq.vec()[b] = half.c * vb - half.s * va;
-    const double s = -2 * half.s * half.c, c = 1 - 2 * half.s * half.s;
+    const SinCos turn = sinCosSmall(-phi);
+    const double s = turn.s, c = turn.c;
     const double la = Lb[a], lb = Lb[b];
     Lb[a] = c * la - s * lb;
     Lb[b] = s * la + c * lb;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <cstring>
 #include <limits>
@@ -353,7 +354,18 @@ std::string Rig::checkpoint() const {
   r.pod(acc_dp_), r.pod(acc_fz_), r.pod(acc_tq_), r.pod(acc_n_), r.pod(steps_), r.pod(next_out_), r.pod(done_);
   r.pod(surface_.x0), r.pod(surface_.x1), r.pod(surface_.y0), r.pod(surface_.y1), r.pod(surface_.nx), r.pod(surface_.ny);
   r.podVec(surface_.z);
-  r.podVec(samples_);
+  // The samples as podVec writes them, with the padding after `driving` zeroed: a Sample built on
+  // the stack carries whatever was there in those 3 bytes, so checkpoints of equal states
+  // differed in them between builds (found comparing two builds' paper-case checkpoints).
+  static_assert(offsetof(Sample, contacts) == 12 * sizeof(double) && offsetof(Sample, driving) == offsetof(Sample, contacts) + sizeof(int),
+                "Sample: padding only after its last member");
+  r.pod<std::uint64_t>(samples_.size());
+  for (const Sample& s : samples_) {
+    unsigned char b[sizeof(Sample)];
+    std::memcpy(b, &s, sizeof b);
+    std::memset(b + offsetof(Sample, driving) + sizeof(bool), 0, sizeof b - offsetof(Sample, driving) - sizeof(bool));
+    r.bytes().append(reinterpret_cast<const char*>(b), sizeof b);
+  }
   return bed::packBed(*w_, r.bytes());
 }
 

@@ -23,10 +23,12 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 int maxSub(ShapeKind k) { return k == ShapeKind::TriSphere ? 3 : 1; }
 
-// Per-contact history, carried from step to step while the contact persists.
+// Per-contact history, carried from step to step while the contact persists. A pair's slots are
+// found through its occupancy mask (World::Impl::slot_mask), so the pair loop reads only the
+// slots that hold a contact; key and touched are what a checkpoint stores for each slot.
 struct HistSlot {
   int key = -1;  // sub_a * 3 + sub_b; -1 empty
-  bool touched = false;
+  bool touched = false;  // true while the slot holds a contact (the mask's bit), false when empty
   interaction::History hist;  // the composed interaction's, opaque here
 };
 
@@ -135,9 +137,11 @@ struct Span {
 };
 
 constexpr size_t alignUp(size_t b) { return (b + 63) / 64 * 64; }
-// Bytes of a list region for np pairs with nslots history slots: pairs, histories, contact counts.
+// Bytes of a list region for np pairs with nslots history slots: pairs, histories, contact
+// counts, and the pairs' occupancy masks where some pair has more than one slot (nslots > np).
 constexpr size_t listBytes(size_t np, size_t nslots) {
-  return alignUp(np * sizeof(Pair)) + alignUp(nslots * sizeof(HistSlot)) + alignUp(np * sizeof(int));
+  return alignUp(np * sizeof(Pair)) + alignUp(nslots * sizeof(HistSlot)) + alignUp(np * sizeof(int)) +
+         alignUp((nslots > np ? np : 0) * sizeof(std::uint16_t));
 }
 // Bytes of a force region for np pairs: each pair's wrench, and the per-grain lists (two entries a pair).
 constexpr size_t forceBytes(size_t np) { return alignUp(np * sizeof(interaction::Wrench)) + alignUp(2 * np * sizeof(int)); }
@@ -155,17 +159,28 @@ struct World::Impl {
   Span<Pair> pairs;
   Span<HistSlot> hist;
   Span<int> pair_contacts;
+  // Per pair, which of its history slots hold a contact: bit e for slot e (a tri-sphere pair has
+  // 9). The pair loop used to scan all of a touching pair's slots twice a step, to clear their
+  // `touched` flags and then to drop the untouched ones, and that read 504 B (8 cache lines) per
+  // touching tri-sphere pair where its one or two contacts need 56 B each: the first slot's
+  // cache miss was 44 % of the paper case's pair loop (perf, 2026-12-22). Read and written only
+  // for pairs of several slots; a pair of one slot holds a contact when pair_contacts > 0, and
+  // in worlds whose pairs all have one slot (spheres, polyhedra) the array is empty.
+  Span<std::uint16_t> slot_mask;
   Span<interaction::Wrench> pair_out;
   Span<int> adj;  // per particle: its pairs, 2 * pair + (0: as i, 1: as j), in pair order (adj_off)
   std::vector<int> adj_off;
   // The list region's arrays for np pairs and nslots slots, laid out in `R` (not constructed).
-  static void carveList(Region& R, size_t np, size_t nslots, Span<Pair>& P, Span<HistSlot>& H, Span<int>& C) {
+  static void carveList(Region& R, size_t np, size_t nslots, Span<Pair>& P, Span<HistSlot>& H, Span<int>& C,
+                        Span<std::uint16_t>& M) {
     std::byte* b = R.room(listBytes(np, nslots));
     P = {reinterpret_cast<Pair*>(b), np};
     b += alignUp(np * sizeof(Pair));
     H = {reinterpret_cast<HistSlot*>(b), nslots};
     b += alignUp(nslots * sizeof(HistSlot));
     C = {reinterpret_cast<int*>(b), np};
+    b += alignUp(np * sizeof(int));
+    M = {reinterpret_cast<std::uint16_t*>(b), nslots > np ? np : 0};
   }
   // The force region's arrays for the current list, the wrenches zero (a checkpoint writes every
   // one, touching or not) and the per-grain lists built. Held pairs' wrenches are zeroed too, so
@@ -433,6 +448,7 @@ void World::rebuildNeighbours() {
   const Span<Pair> old_pairs = I.pairs;
   const Span<HistSlot> old_hist = I.hist;
   const Span<int> old_contacts = I.pair_contacts;
+  const Span<std::uint16_t> old_mask = I.slot_mask;
   const bool warm_on = needsWarm();
   std::vector<Vec3> warm;
   // History slots a pair of grains i and j needs: one per pair of their sub-bodies.
@@ -442,8 +458,9 @@ void World::rebuildNeighbours() {
   Span<Pair> pairs;
   Span<HistSlot> hist;
   Span<int> contacts;  // carried too: the pair loop reads it as "has history"
+  Span<std::uint16_t> mask;  // carried: which slots hold a contact (pairs of several slots)
   if (n <= 1) {
-    Impl::carveList(I.force_mem, 0, 0, pairs, hist, contacts);
+    Impl::carveList(I.force_mem, 0, 0, pairs, hist, contacts, mask);
   } else {
     // Cell grid; if particles are spread far apart, coarsen so the grid stays O(N).
     double cell = h;
@@ -538,7 +555,7 @@ void World::rebuildNeighbours() {
       if (e) std::rethrow_exception(e);
     for (int i = 0; i < n; ++i) cnt[i + 1] += cnt[i];
     for (int u = 0; u < team; ++u) slots_of[u + 1] += slots_of[u];
-    Impl::carveList(I.force_mem, cnt[n], static_cast<size_t>(slots_of[team]), pairs, hist, contacts);
+    Impl::carveList(I.force_mem, cnt[n], static_cast<size_t>(slots_of[team]), pairs, hist, contacts, mask);
     warm.assign(warm_on ? pairs.size() : 0, Vec3::Zero());
     // One iteration per range of the first region, whatever team this region gets.
 #pragma omp parallel for schedule(static, 1) num_threads(team)
@@ -561,9 +578,12 @@ void World::rebuildNeighbours() {
             std::uninitialized_copy_n(old_hist.data() + old_pairs[o].hist_off, p.cap, dst);
             if (!warm.empty() && !I.warm.empty()) warm[k] = I.warm[o];
             contacts[k] = old_contacts[o];
+            // A pair of several slots had them in the old list too, which then had masks.
+            if (p.cap > 1) mask[k] = old_mask[o];
           } else {
             std::uninitialized_value_construct_n(dst, p.cap);
             contacts[k] = 0;
+            if (p.cap > 1) mask[k] = 0;
           }
         }
     }
@@ -571,7 +591,7 @@ void World::rebuildNeighbours() {
   // The new list now lives in what was the force region: the regions trade roles, and the old
   // list's memory takes the new wrenches and per-grain lists.
   I.list_mem.swap(I.force_mem);
-  I.pairs = pairs, I.hist = hist, I.pair_contacts = contacts;
+  I.pairs = pairs, I.hist = hist, I.pair_contacts = contacts, I.slot_mask = mask;
   I.warm = std::move(warm);
   if (I.track_travel) I.apart.assign(I.pairs.size(), -kInf);
   I.x_at_build = s_.x;
@@ -646,6 +666,13 @@ void World::computeForces() {
   I.pair_worst.resize(npc);
   const double tp0 = omp_get_wtime();
   const bool held_fresh = I.held_wrenches_zeroed;
+  constexpr int kAhead = 8;  // pairs: a few contacts' work, enough to hide a miss to memory
+  // Prefetch only where the list is far larger than a cache. In the 20,000-sphere benchmark A
+  // (an 11 MB list) the prefetches cost the pair phase 18 % (17.5 -> 20.7 s) and the quick
+  // sphere wheel scene 9 %; in the paper case (1.1 GB) they gained 1.26x on the whole step
+  // (docs/engine.md, "Pair histories"). 32 MB: an L3 share on the EPYC this was measured on.
+  constexpr size_t kPrefetchAboveBytes = size_t(32) << 20;
+  const bool ahead = I.list_mem.capacity() > kPrefetchAboveBytes;
 #pragma omp parallel num_threads(cfg_.threads)
   {
   Manifold m;  // one per thread, cleared per pair (not re-initialised: nine contacts' worth)
@@ -660,6 +687,25 @@ void World::computeForces() {
   Impl::ChunkWorst cw;
   const int k_end = std::min(np, (pc + 1) * Impl::kPairChunk);
   for (int k = pc * Impl::kPairChunk; k < k_end; ++k) {
+    // What the pair kAhead further on will read and is likely not in cache: its second grain's
+    // record and sub-sphere centres (pairs are sorted by i, so the first grain's are near), and
+    // the history slot it held last step. In a bed larger than the cache these were the pair
+    // loop's time: the first read of a touching pair's slot was 44 % of its samples and of the
+    // second grain's record 8 % (perf, the paper case, 2026-12-22). Prefetching changes no
+    // result. Only this chunk's pairs: the next chunk may be another thread's, which writes its
+    // contact counts and masks meanwhile.
+    if (ahead && k + kAhead < k_end) {
+      const int ka = k + kAhead;
+      const Pair& q = I.pairs[ka];
+      __builtin_prefetch(&I.hot[q.j]);
+      if (!I.sub_x.empty()) __builtin_prefetch(&I.sub_x[3 * static_cast<size_t>(q.j)]);
+      if (I.pair_contacts[ka] > 0) {
+        __builtin_prefetch(reinterpret_cast<const char*>(&I.hot[q.j]) + 64);  // velocities, mass
+        const unsigned hq = q.cap == 1 ? 1u : I.slot_mask[ka];
+        const char* slot = reinterpret_cast<const char*>(I.hist.data() + q.hist_off + (hq ? __builtin_ctz(hq) : 0));
+        __builtin_prefetch(slot, 1), __builtin_prefetch(slot + sizeof(HistSlot) - 1, 1);
+      }
+    }
     const Pair& p = I.pairs[k];
     const Hot& hi = I.hot[p.i];
     const Hot& hj = I.hot[p.j];
@@ -670,13 +716,11 @@ void World::computeForces() {
     // list rebuild, which zeroes the wrenches, such a pair is computed once (held_fresh).
     if (hi.fixed && hj.fixed && !held_fresh) continue;
     // Most listed pairs are not in contact (the skin): touch their memory as little as possible.
-    // A pair holds history exactly when it touched last step (untouched slots are cleared at the
-    // end of each step), so pairs that did not touch skip their slots' cache lines entirely.
+    // A pair holds history exactly when it touched last step (slots not found again are cleared
+    // at the end of each step), and only in the slots its mask names: pairs that did not touch
+    // skip their slots' cache lines entirely, and those that did read only their contacts' slots.
     HistSlot* hs = I.hist.data() + p.hist_off;
-    const bool had = I.pair_contacts[k] > 0;
-    if (had)
-      for (int c = 0; c < p.cap; ++c)
-        if (hs[c].key >= 0) hs[c].touched = false;
+    const unsigned had = p.cap == 1 ? (I.pair_contacts[k] > 0 ? 1u : 0u) : I.slot_mask[k];  // slots held last step
     m.clear();
     Status st = Status::Ok;
     const bool poly_poly = hi.kind == ShapeKind::Polyhedron && hj.kind == ShapeKind::Polyhedron && cfg_.narrowphase.analytic;
@@ -718,6 +762,8 @@ void World::computeForces() {
         I.apart[k] = gap > 0 ? gap - 1e-9 * (hi.bound_r + hj.bound_r) + I.travel[p.i] + I.travel[p.j] : -kInf;
     }
     double worst = st == Status::Ok ? 0.0 : kInf;  // a failed query stops the run (guard)
+    unsigned taken = had;  // slots holding a contact: last step's, and those begun now
+    unsigned found = 0;     // slots of the contacts found now
     if (m.n > 0) {
       interaction::Wrench sum{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
       const interaction::Body A = kin(p.i), B = kin(p.j);
@@ -725,13 +771,27 @@ void World::computeForces() {
       const double Ri = hi.hertz_r, Rj = hj.hertz_r;
       const double R = Ri * Rj / (Ri + Rj);
       for (int c = 0; c < m.n; ++c) {
+        // The slot holding this sub-pair's contact, else the lowest free one: the slot a scan of
+        // every slot in order found (keys are distinct within a pair, and at most cap of them).
         const int key = m.c[c].sub_a * 3 + m.c[c].sub_b;
-        HistSlot* h = nullptr;
-        for (int e = 0; e < p.cap && !h; ++e)
-          if (hs[e].key == key) h = &hs[e];
-        for (int e = 0; e < p.cap && !h; ++e)
-          if (hs[e].key < 0) h = &hs[e], *h = HistSlot{}, h->key = key;
-        h->touched = true;
+        int e = -1;
+        for (unsigned b = taken; b != 0 && e < 0; b &= b - 1)
+          if (hs[__builtin_ctz(b)].key == key) e = __builtin_ctz(b);
+        if (e < 0) {
+          e = __builtin_ctz(~taken);
+          // Cannot happen while the contacts' sub-bodies are the grains' own (at most cap distinct
+          // keys). A contact naming one they lack stops the run (guard) instead of writing the
+          // next pair's slots.
+          if (e >= p.cap) {
+            worst = kInf;
+            break;
+          }
+          hs[e] = HistSlot{};
+          hs[e].key = key, hs[e].touched = true;
+          taken |= 1u << e;
+        }
+        found |= 1u << e;
+        HistSlot* h = &hs[e];
         const interaction::Wrench f = interaction::interact(m.c[c], A, B, R, pp, cfg_.model, dt, h->hist);
         sum.F_B += f.F_B;
         sum.tau_A += f.tau_A;
@@ -740,9 +800,8 @@ void World::computeForces() {
       }
       I.pair_out[k] = sum;
     }
-    if (had)
-      for (int c = 0; c < p.cap; ++c)
-        if (hs[c].key >= 0 && !hs[c].touched) hs[c] = HistSlot{};  // the contact ended: its history goes
+    for (unsigned b = had & ~found; b != 0; b &= b - 1) hs[__builtin_ctz(b)] = HistSlot{};  // ended: its history goes
+    if (p.cap > 1) I.slot_mask[k] = static_cast<std::uint16_t>(found);
     I.pair_contacts[k] = m.n;
     if (worst > cw.value) cw.value = worst, cw.first = k;
   }
@@ -1370,24 +1429,45 @@ std::unique_ptr<World> World::load(binio::Reader& r, int threads) {
   W->max_overlap_frac_ = r.pod<double>();
   W->worst_particle_ = r.pod<int>();
   W->prepareTables();
+  if (contacts.size() != pairs.size() || pair_out.size() != pairs.size())
+    r.fail("pair force arrays are inconsistent (damaged file)");
   size_t hist_need = 0;
   I.placeWalls(static_cast<int>(n), walls);
   bool ok = (I.warm.size() == pairs.size() || I.warm.empty()) && I.x_at_build.size() == n && W->dt_ > 0;
   for (const auto& p : pairs) {
-    ok = ok && p.i >= 0 && p.j > p.i && p.j < static_cast<int>(n) && p.hist_off == static_cast<int>(hist_need);
+    ok = ok && p.i >= 0 && p.j > p.i && p.j < static_cast<int>(n) && p.hist_off == static_cast<int>(hist_need) &&
+         p.cap == maxSub(W->refs_[shape[p.i]].kind) * maxSub(W->refs_[shape[p.j]].kind);
+    if (!ok) break;
     hist_need += p.cap;
   }
-  if (!ok || hist_need != hist.size()) r.fail("neighbour list or contact history is inconsistent (damaged file)");
+  ok = ok && hist_need == hist.size();
+  // Each pair's occupancy mask, from its slots' keys: a key names a sub-pair the two grains have,
+  // at most once per pair (the pair loop finds a contact's slot by key among the mask's slots).
+  std::vector<std::uint16_t> masks(ok && hist.size() > pairs.size() ? pairs.size() : 0);
+  for (size_t k = 0; ok && k < pairs.size(); ++k) {
+    const Pair& p = pairs[k];
+    const int nb = maxSub(W->refs_[shape[p.j]].kind);
+    unsigned mask = 0, keys = 0;
+    for (int e = 0; e < p.cap; ++e) {
+      const int key = hist[p.hist_off + e].key;
+      if (key < 0) continue;
+      const bool valid = key < 9 && key / 3 < p.cap / nb && key % 3 < nb && !(keys >> key & 1u);
+      ok = ok && valid;
+      if (valid) keys |= 1u << key, mask |= 1u << e;
+    }
+    ok = ok && (mask != 0) == (contacts[k] > 0);
+    if (!masks.empty()) masks[k] = static_cast<std::uint16_t>(mask);
+  }
+  if (!ok) r.fail("neighbour list or contact history is inconsistent (damaged file)");
   double rmax = 0;
   for (double b : W->s_.bound_r) rmax = std::max(rmax, b);
   I.skin = W->cfg_.skin_fraction * rmax;
-  if (contacts.size() != pairs.size() || pair_out.size() != pairs.size())
-    r.fail("pair force arrays are inconsistent (damaged file)");
   // Into the two regions, as a build leaves them.
-  Impl::carveList(I.list_mem, pairs.size(), hist.size(), I.pairs, I.hist, I.pair_contacts);
+  Impl::carveList(I.list_mem, pairs.size(), hist.size(), I.pairs, I.hist, I.pair_contacts, I.slot_mask);
   std::uninitialized_copy(pairs.begin(), pairs.end(), I.pairs.begin());
   std::uninitialized_copy(hist.begin(), hist.end(), I.hist.begin());
   std::uninitialized_copy(contacts.begin(), contacts.end(), I.pair_contacts.begin());
+  std::uninitialized_copy(masks.begin(), masks.end(), I.slot_mask.begin());
   I.carveForces(static_cast<int>(n), W->cfg_.threads);
   std::copy(pair_out.begin(), pair_out.end(), I.pair_out.begin());
   // The saved wrenches are whole (a world is saved between steps, after its force evaluation),

@@ -148,3 +148,125 @@ TEST(WallContactStore, DamagedWallContactIsRejectedNamingTheFileAndTheCause) {
   expectRejected(6, 5);              // plane 5: it has five (0..4)
   expectRejected(0, 48);             // grain 48: it has 48 (0..47)
 }
+
+namespace {
+
+// The pair histories in a saved world: where its slots lie in the bytes, and each pair's. The
+// list is written as (i, j, hist_off, cap) records after their count, then the slot count and the
+// slots, each key (int), touched (bool), history (6 doubles). The records are rebuilt here from
+// the world's own pair list and the wall pile's shapes (grain k is shape k % 4; shape 1, the
+// tri-sphere, has 3 sub-spheres), so a change of layout fails the search, not the test's claim.
+struct SavedPairs {
+  size_t slots_at = 0;  // the first slot's first byte
+  std::vector<std::array<int, 4>> pairs;
+  static constexpr size_t kSlotBytes = 4 + 1 + 48;
+  size_t slot(int pair, int e) const { return slots_at + (pairs[pair][2] + e) * kSlotBytes; }
+};
+
+SavedPairs findPairs(const World& w, const std::string& bytes) {
+  SavedPairs s;
+  int off = 0;
+  for (const auto& [i, j] : w.neighbourPairs()) {
+    const int cap = (i % 4 == 1 ? 3 : 1) * (j % 4 == 1 ? 3 : 1);
+    s.pairs.push_back({i, j, off, cap});
+    off += cap;
+  }
+  std::string rec(8, '\0');
+  const std::uint64_t np = s.pairs.size(), ns = off;
+  std::memcpy(rec.data(), &np, 8);
+  rec.append(reinterpret_cast<const char*>(s.pairs.data()), 16 * np);
+  rec.append(reinterpret_cast<const char*>(&ns), 8);
+  const size_t at = bytes.find(rec);
+  if (at == std::string::npos) throw std::runtime_error("the pair list is not where this test assumes");
+  s.slots_at = at + rec.size();
+  return s;
+}
+
+int keyAt(const std::string& bytes, size_t at) {
+  int k;
+  std::memcpy(&k, &bytes[at], 4);
+  return k;
+}
+
+}  // namespace
+
+TEST(PairContactStore, SlotsAreFoundByTheirSubPairWhereverTheyLie) {
+  // The pair loop finds a contact's history by its sub-pair key among the slots its pair holds.
+  // A checkpoint whose tri-sphere pair holds its two contacts in the other order (or in slots
+  // other than the first) must resume exactly as the one that wrote them: the wall pile at
+  // 30,000 steps, 2,000 steps on, its state and wall loads compared bit for bit.
+  auto a = loadBytes(slurp(INTERLOCK_FIXTURE_DIR "/wall_pile_v1.ilck"), "wall_pile_v1.ilck", 1);
+  binio::Writer wr;
+  a->save(wr);
+  const std::string bytes = wr.bytes();
+  const SavedPairs sp = findPairs(*a, bytes);
+  // A pair of two tri-spheres with contacts in two slots, and one with a contact and a free slot.
+  int two = -1, one = -1;
+  for (int k = 0; k < static_cast<int>(sp.pairs.size()); ++k) {
+    if (sp.pairs[k][3] != 9) continue;
+    int held = 0;
+    for (int e = 0; e < 9; ++e) held += keyAt(bytes, sp.slot(k, e)) >= 0;
+    if (held >= 2 && two < 0) two = k;
+    if (held == 1 && one < 0) one = k;
+  }
+  ASSERT_GE(two, 0) << "the pile has no tri-sphere pair touching at two sub-pairs";
+  ASSERT_GE(one, 0) << "the pile has no tri-sphere pair touching at one sub-pair";
+  std::string moved = bytes;
+  auto swapSlots = [&](int k, int e, int f) {
+    for (size_t b = 0; b < SavedPairs::kSlotBytes; ++b) std::swap(moved[sp.slot(k, e) + b], moved[sp.slot(k, f) + b]);
+  };
+  std::vector<int> held_two;
+  for (int e = 0; e < 9; ++e)
+    if (keyAt(bytes, sp.slot(two, e)) >= 0) held_two.push_back(e);
+  swapSlots(two, held_two[0], held_two[1]);
+  for (int e = 0; e < 9; ++e)
+    if (keyAt(bytes, sp.slot(one, e)) >= 0) swapSlots(one, e, 8);
+  ASSERT_NE(moved, bytes);
+  auto ref = loadBytes(bytes, "as saved", 1);
+  auto alt = loadBytes(moved, "slots moved", 2);
+  const std::string hr = stepHashingLoads(*ref, 2000), ha = stepHashingLoads(*alt, 2000);
+  EXPECT_EQ(ha, hr);
+  EXPECT_EQ(hex(alt->stateHash()), hex(ref->stateHash()));
+}
+
+TEST(PairContactStore, DamagedPairHistoryIsRejectedNamingTheFileAndTheCause) {
+  // A slot's key names the sub-pair its contact joins; the pair loop trusts the keys of the slots
+  // a pair holds. The loader must refuse a key the two grains cannot have, one held twice in a
+  // pair, or a history in a pair that has no contact.
+  auto a = loadBytes(slurp(INTERLOCK_FIXTURE_DIR "/wall_pile_v1.ilck"), "wall_pile_v1.ilck", 1);
+  binio::Writer wr;
+  a->save(wr);
+  const std::string bytes = wr.bytes();
+  const SavedPairs sp = findPairs(*a, bytes);
+  int tri = -1, mixed = -1, idle = -1;  // touching tri-sphere pair; tri-sphere (i) with a sphere (j); no contact
+  for (int k = 0; k < static_cast<int>(sp.pairs.size()); ++k) {
+    const auto& p = sp.pairs[k];
+    const bool touching = keyAt(bytes, sp.slot(k, 0)) >= 0;
+    if (p[3] == 9 && touching && tri < 0) tri = k;
+    if (p[0] % 4 == 1 && p[1] % 4 == 0 && mixed < 0) mixed = k;
+    if (p[3] == 1 && !touching && idle < 0) idle = k;
+  }
+  ASSERT_GE(tri, 0);
+  ASSERT_GE(mixed, 0);
+  ASSERT_GE(idle, 0);
+  auto expectRejected = [&](size_t at, int key, const char* what_case) {
+    std::string bad = bytes;
+    std::memcpy(&bad[at], &key, 4);
+    try {
+      loadBytes(bad, "damaged.ilck", 1);
+      ADD_FAILURE() << "loaded " << what_case;
+    } catch (const binio::FormatError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("damaged.ilck"), std::string::npos) << what;
+      EXPECT_NE(what.find("contact history is inconsistent"), std::string::npos) << what;
+    }
+  };
+  const int key0 = keyAt(bytes, sp.slot(tri, 0));
+  ASSERT_EQ(keyAt(bytes, sp.slot(tri, 8)), -1) << "the pair's last slot is expected free";
+  expectRejected(sp.slot(tri, 8), key0, "a sub-pair held twice in one pair");
+  expectRejected(sp.slot(tri, 0), 9, "key 9 (sub-spheres 3 and 0)");
+  expectRejected(sp.slot(mixed, 0), 1, "sub-sphere 1 of a sphere");
+  expectRejected(sp.slot(idle, 0), 0, "a history in a pair without contact");
+  // And the bytes as saved load: the cases above fail for their own fault.
+  EXPECT_NO_THROW(loadBytes(bytes, "as saved", 1));
+}

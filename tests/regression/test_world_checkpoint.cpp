@@ -188,6 +188,21 @@ int keyAt(const std::string& bytes, size_t at) {
   return k;
 }
 
+// The wall pile's version-1 checkpoint as this build saves it, with its pair histories located.
+struct SavedPile {
+  std::string bytes;
+  SavedPairs sp;
+};
+
+SavedPile savedPile() {
+  auto a = loadBytes(slurp(INTERLOCK_FIXTURE_DIR "/wall_pile_v1.ilck"), "wall_pile_v1.ilck", 1);
+  binio::Writer wr;
+  a->save(wr);
+  SavedPile s{wr.bytes(), {}};
+  s.sp = findPairs(*a, s.bytes);
+  return s;
+}
+
 }  // namespace
 
 TEST(PairContactStore, SlotsAreFoundByTheirSubPairWhereverTheyLie) {
@@ -195,11 +210,9 @@ TEST(PairContactStore, SlotsAreFoundByTheirSubPairWhereverTheyLie) {
   // A checkpoint whose tri-sphere pair holds its two contacts in the other order (or in slots
   // other than the first) must resume exactly as the one that wrote them: the wall pile at
   // 30,000 steps, 2,000 steps on, its state and wall loads compared bit for bit.
-  auto a = loadBytes(slurp(INTERLOCK_FIXTURE_DIR "/wall_pile_v1.ilck"), "wall_pile_v1.ilck", 1);
-  binio::Writer wr;
-  a->save(wr);
-  const std::string bytes = wr.bytes();
-  const SavedPairs sp = findPairs(*a, bytes);
+  const SavedPile pile = savedPile();
+  const std::string& bytes = pile.bytes;
+  const SavedPairs& sp = pile.sp;
   // A pair of two tri-spheres with contacts in two slots, and one with a contact and a free slot.
   int two = -1, one = -1;
   for (int k = 0; k < static_cast<int>(sp.pairs.size()); ++k) {
@@ -233,11 +246,9 @@ TEST(PairContactStore, DamagedPairHistoryIsRejectedNamingTheFileAndTheCause) {
   // A slot's key names the sub-pair its contact joins; the pair loop trusts the keys of the slots
   // a pair holds. The loader must refuse a key the two grains cannot have, one held twice in a
   // pair, or a history in a pair that has no contact.
-  auto a = loadBytes(slurp(INTERLOCK_FIXTURE_DIR "/wall_pile_v1.ilck"), "wall_pile_v1.ilck", 1);
-  binio::Writer wr;
-  a->save(wr);
-  const std::string bytes = wr.bytes();
-  const SavedPairs sp = findPairs(*a, bytes);
+  const SavedPile pile = savedPile();
+  const std::string& bytes = pile.bytes;
+  const SavedPairs& sp = pile.sp;
   int tri = -1, mixed = -1, idle = -1;  // touching tri-sphere pair; tri-sphere (i) with a sphere (j); no contact
   for (int k = 0; k < static_cast<int>(sp.pairs.size()); ++k) {
     const auto& p = sp.pairs[k];

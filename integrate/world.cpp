@@ -668,9 +668,10 @@ void World::computeForces() {
   const bool held_fresh = I.held_wrenches_zeroed;
   constexpr int kAhead = 8;  // pairs: a few contacts' work, enough to hide a miss to memory
   // Prefetch only where the list is far larger than a cache. In the 20,000-sphere benchmark A
-  // (an 11 MB list) the prefetches cost the pair phase 18 % (17.5 -> 20.7 s) and the quick
-  // sphere wheel scene 9 %; in the paper case (1.1 GB) they gained 1.26x on the whole step
-  // (docs/engine.md, "Pair histories"). 32 MB: an L3 share on the EPYC this was measured on.
+  // (an 11 MB list) the prefetches cost the pair phase 18 % (17.5 -> 20.7 s), and the quick
+  // sphere wheel scene's 9 %; in the paper case (1.1 GB) they gained 1.26x on the whole step
+  // (docs/engine.md, "Pair histories"). 32 MB is about one L3 slice of a recent EPYC (this VM
+  // reports its host's whole L3), with both measured cases far from it on either side.
   constexpr size_t kPrefetchAboveBytes = size_t(32) << 20;
   const bool ahead = I.list_mem.capacity() > kPrefetchAboveBytes;
 #pragma omp parallel num_threads(cfg_.threads)

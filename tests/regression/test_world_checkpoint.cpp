@@ -6,12 +6,16 @@
 // would have there. Regenerate only on purpose, with that program and an older build.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <iterator>
 #include <regex>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "tests/regression/wall_pile_scene.hpp"
 

@@ -25,10 +25,9 @@ int maxSub(ShapeKind k) { return k == ShapeKind::TriSphere ? 3 : 1; }
 
 // Per-contact history, carried from step to step while the contact persists. A pair's slots are
 // found through its occupancy mask (World::Impl::slot_mask), so the pair loop reads only the
-// slots that hold a contact; key and touched are what a checkpoint stores for each slot.
+// slots that hold a contact.
 struct HistSlot {
   int key = -1;  // sub_a * 3 + sub_b; -1 empty
-  bool touched = false;  // true while the slot holds a contact (the mask's bit), false when empty
   interaction::History hist;  // the composed interaction's, opaque here
 };
 
@@ -167,6 +166,8 @@ struct World::Impl {
   // for pairs of several slots; a pair of one slot holds a contact when pair_contacts > 0, and
   // in worlds whose pairs all have one slot (spheres, polyhedra) the array is empty.
   Span<std::uint16_t> slot_mask;
+  // The slots pair k holds a contact in: its mask, or for a pair of one slot whether it touches.
+  unsigned heldSlots(int k) const { return pairs[k].cap == 1 ? (pair_contacts[k] > 0 ? 1u : 0u) : slot_mask[k]; }
   Span<interaction::Wrench> pair_out;
   Span<int> adj;  // per particle: its pairs, 2 * pair + (0: as i, 1: as j), in pair order (adj_off)
   std::vector<int> adj_off;
@@ -702,7 +703,7 @@ void World::computeForces() {
       if (!I.sub_x.empty()) __builtin_prefetch(&I.sub_x[3 * static_cast<size_t>(q.j)]);
       if (I.pair_contacts[ka] > 0) {
         __builtin_prefetch(reinterpret_cast<const char*>(&I.hot[q.j]) + 64);  // velocities, mass
-        const unsigned hq = q.cap == 1 ? 1u : I.slot_mask[ka];
+        const unsigned hq = I.heldSlots(ka);
         const char* slot = reinterpret_cast<const char*>(I.hist.data() + q.hist_off + (hq ? __builtin_ctz(hq) : 0));
         __builtin_prefetch(slot, 1), __builtin_prefetch(slot + sizeof(HistSlot) - 1, 1);
       }
@@ -721,7 +722,7 @@ void World::computeForces() {
     // at the end of each step), and only in the slots its mask names: pairs that did not touch
     // skip their slots' cache lines entirely, and those that did read only their contacts' slots.
     HistSlot* hs = I.hist.data() + p.hist_off;
-    const unsigned had = p.cap == 1 ? (I.pair_contacts[k] > 0 ? 1u : 0u) : I.slot_mask[k];  // slots held last step
+    const unsigned had = I.heldSlots(k);  // slots held last step
     m.clear();
     Status st = Status::Ok;
     const bool poly_poly = hi.kind == ShapeKind::Polyhedron && hj.kind == ShapeKind::Polyhedron && cfg_.narrowphase.analytic;
@@ -788,7 +789,7 @@ void World::computeForces() {
             break;
           }
           hs[e] = HistSlot{};
-          hs[e].key = key, hs[e].touched = true;
+          hs[e].key = key;
           taken |= 1u << e;
         }
         found |= 1u << e;
@@ -1267,7 +1268,9 @@ void World::save(binio::Writer& w) const {
   w.pod(dt_), w.pod(t_), w.pod(steps_), w.pod(rebuilds_);
   w.podArray(I.pairs.data(), I.pairs.size());
   w.pod<std::uint64_t>(I.hist.size());
-  for (const auto& h : I.hist) w.pod(h.key), w.pod(h.touched), h.hist.save(w);
+  // Each slot's "touched" flag, which the format keeps from when the pair loop cleared and set it
+  // per step: after a step it is set exactly where the slot holds a contact.
+  for (const auto& h : I.hist) w.pod(h.key), w.pod(h.key >= 0), h.hist.save(w);
   w.vec3s(I.warm), w.vec3s(I.x_at_build);
   std::uint64_t nwall = 0;
   for (const auto& c : I.wall_chunk) nwall += c.size();
@@ -1377,7 +1380,7 @@ std::unique_ptr<World> World::load(binio::Reader& r, int threads) {
   Impl& I = *W->impl_;
   const std::vector<Pair> pairs = r.podVec<Pair>();
   std::vector<HistSlot> hist(r.count(32));
-  for (auto& h : hist) h.key = r.pod<int>(), h.touched = r.pod<bool>(), h.hist.load(r);
+  for (auto& h : hist) h.key = r.pod<int>(), r.pod<bool>(), h.hist.load(r);  // "touched": key >= 0 (save)
   I.warm = r.vec3s();
   I.x_at_build = r.vec3s();
   // Wall contacts, each checked against the walls and grains read above: in grain order, each

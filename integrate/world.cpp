@@ -801,6 +801,8 @@ void World::computeForces() {
         worst = std::max(worst, m.c[c].depth_m / std::min(hi.bound_r, hj.bound_r));
       }
       I.pair_out[k] = sum;
+    } else if (had != 0) {
+      I.pair_out[k] = interaction::Wrench{};  // the contact ended: a pair not touching holds zero
     }
     for (unsigned b = had & ~found; b != 0; b &= b - 1) hs[__builtin_ctz(b)] = HistSlot{};  // ended: its history goes
     if (p.cap > 1) I.slot_mask[k] = static_cast<std::uint16_t>(found);
@@ -823,6 +825,18 @@ void World::computeForces() {
     plane_o[w] = plane_n[w].dot(planes_[w].X.position_m);
   }
   const bool walls = !planes_.empty() || !meshes_.empty();
+  const Vec3* const pl_n = plane_n.data();
+  const double* const pl_o = plane_o.data();
+  const int n_planes = static_cast<int>(planes_.size()), n_meshes = static_cast<int>(meshes_.size());
+  // Whether grain i's bounding sphere reaches plane w, or mesh w's box: the tests that decide
+  // which walls the grain is tested against, one expression each for the screen below and the
+  // wall loops.
+  auto reachesPlane = [&](int w, const Vec3& x, double r) { return !(pl_n[w].dot(x) - pl_o[w] > r); };
+  auto reachesMesh = [&](int w, const Vec3& x, double r) {
+    const Vec3 xm = meshes_[w].X.toBody(x);
+    const auto& bb = I.mesh_aabb[w];
+    return !((xm.array() < bb.first.array() - r).any() || (xm.array() > bb.second.array() + r).any());
+  };
   double mesh_s = 0;
   long mesh_q = 0;
   const int nchunk = static_cast<int>(I.wall_chunk.size());
@@ -841,25 +855,37 @@ void World::computeForces() {
     Vec3 fi = s_.mass[i] * cfg_.gravity, ti = Vec3::Zero();
     for (int a = I.adj_off[i]; a < I.adj_off[i + 1]; ++a) {
       const int k = I.adj[a] >> 1;
-      if (I.pair_contacts[k] == 0) continue;  // pair_out holds stale values for such pairs
       const interaction::Wrench& o = I.pair_out[k];
-      if (I.adj[a] & 1) {
-        fi += o.F_B;
-        ti += o.tau_B;
-      } else {
-        fi -= o.F_B;
-        ti += o.tau_A;
-      }
+      // Without branches (which side a pair's grain is on follows no pattern): fi - F is
+      // fi + (-1 F) in IEEE arithmetic, the same bits.
+      const bool as_j = I.adj[a] & 1;
+      fi += (as_j ? 1.0 : -1.0) * o.F_B;
+      ti += as_j ? o.tau_B : o.tau_A;
     }
     s_.f[i] = fi;
     s_.tau[i] = ti;
-    if (walls) {
+    // Most grains are far from every wall and held no wall contact last step: for them the wall
+    // code below would find nothing and change nothing, so a screen of the reach tests alone
+    // skips it. (Run for every grain, the wall block's set-up and its plane loop, which reloaded
+    // the planes through the closure at every test, were 13 % of benchmark A's samples: perf,
+    // 2026-12-22.)
+    const bool held_walls = cursor < prev.size() && prev[cursor].owner == i;
+    bool near_wall = held_walls;
+    if (walls && !near_wall) {
+      const Vec3 xi = s_.x[i];
+      const double ri = s_.bound_r[i];
+      for (int w = 0; w < n_planes && !near_wall; ++w) near_wall = reachesPlane(w, xi, ri);
+      for (int w = 0; w < n_meshes && !near_wall; ++w) near_wall = reachesMesh(w, xi, ri);
+      // What the wall block adds for such a grain: zero, which still turns a -0 sum into +0.
+      if (!near_wall) s_.f[i] += Vec3::Zero(), s_.tau[i] += Vec3::Zero();
+    }
+    if (near_wall) {
       // The grain's slots from the last step, untouched so far, become the tail of `out`
       // (out[base, end)); contacts found now update them or are inserted in slot-number order,
       // and those not found again are dropped at the end. Most grains touch no wall and copy
       // nothing.
       const int base = static_cast<int>(out.size());
-      if (cursor < prev.size() && prev[cursor].owner == i) {
+      if (held_walls) {
         size_t last = cursor;
         while (last < prev.size() && prev[last].owner == i) ++last;
         out.insert(out.end(), prev.begin() + cursor, prev.begin() + last);
@@ -911,7 +937,7 @@ void World::computeForces() {
       };
       for (int w = 0; w < static_cast<int>(planes_.size()); ++w) {
         const PlaneWall& P = planes_[w];
-        if (plane_n[w].dot(s_.x[i]) - plane_o[w] > s_.bound_r[i]) continue;
+        if (!reachesPlane(w, s_.x[i], s_.bound_r[i])) continue;
         Manifold m;
         if (ref.kind == ShapeKind::Sphere) {
           Contact c;
@@ -929,10 +955,7 @@ void World::computeForces() {
       }
       for (int w = 0; w < static_cast<int>(meshes_.size()); ++w) {
         const MeshWall& M = meshes_[w];
-        const Vec3 xm = M.X.toBody(s_.x[i]);
-        const auto& bb = I.mesh_aabb[w];
-        const double r = s_.bound_r[i];
-        if ((xm.array() < bb.first.array() - r).any() || (xm.array() > bb.second.array() + r).any()) continue;
+        if (!reachesMesh(w, s_.x[i], s_.bound_r[i])) continue;
         std::vector<Contact> cs;
         const double tm0 = omp_get_wtime();
         const Status st = collideMesh(ref, Xi, *M.mesh, M.X, cfg_.narrowphase, cs, M.options);
@@ -1036,22 +1059,34 @@ void World::step(int nsteps) {
     double maxd2 = 0;
     const bool track = I.track_travel && I.travel.size() == static_cast<size_t>(n);
     bool moved_outside = false;
-#pragma omp parallel for schedule(static) num_threads(cfg_.threads) reduction(max : maxd2) reduction(|| : moved_outside)
+#pragma omp parallel num_threads(cfg_.threads)
+    {
+#pragma omp for schedule(static) reduction(max : maxd2) reduction(|| : moved_outside) nowait
     for (int i = 0; i < n; ++i) {
       s_.v[i] += (0.5 * h * s_.inv_mass[i]) * s_.f[i];
       s_.L[i] += (0.5 * h) * s_.tau[i];
       if (track && !(s_.x[i] == I.x_end[i] && s_.q[i].coeffs() == I.q_end[i].coeffs())) moved_outside = true;
       s_.x[i] += h * s_.v[i];
-      const Quat q0 = s_.q[i];
-      s_.q[i] = rotateFree(q0, s_.L[i], s_.inv_inertia[i], h);
       maxd2 = std::max(maxd2, (s_.x[i] - I.x_at_build[i]).squaredNorm());
       if (track) {
+        const Quat q0 = s_.q[i];
+        s_.q[i] = rotateFree(q0, s_.L[i], s_.inv_inertia[i], h);
         // A point at radius r turned by the step's rotation dq = q1 q0* moves 2 |vec(dq)| r (the
         // chord); the 1e-9 covers the rounding of these few products.
         const Quat dq = s_.q[i] * q0.conjugate();
         I.travel[i] += ((h * s_.v[i]).norm() + 2 * s_.bound_r[i] * dq.vec().norm()) * (1 + 1e-9);
         I.x_end[i] = s_.x[i], I.q_end[i] = s_.q[i];
       }
+    }
+    // The rotations in a loop of their own (the same static schedule, so each thread turns the
+    // grains it kicked: no barrier needed). In the kick-and-drift loop, a sphere's rotation (two
+    // square roots and seven divisions in one dependent chain) was 18 % of benchmark A's samples
+    // (perf, 2026-12-22): the loop's other work left the core room for little more than one
+    // grain's chain at a time. Alone, several grains' chains overlap.
+    if (!track) {
+#pragma omp for schedule(static)
+      for (int i = 0; i < n; ++i) s_.q[i] = rotateFree(s_.q[i], s_.L[i], s_.inv_inertia[i], h);
+    }
     }
     if (moved_outside) std::fill(I.apart.begin(), I.apart.end(), -kInf);
     for (auto& p : planes_) p.X.position_m += h * p.velocity;
@@ -1474,6 +1509,8 @@ std::unique_ptr<World> World::load(binio::Reader& r, int threads) {
   std::uninitialized_copy(masks.begin(), masks.end(), I.slot_mask.begin());
   I.carveForces(static_cast<int>(n), W->cfg_.threads);
   std::copy(pair_out.begin(), pair_out.end(), I.pair_out.begin());
+  for (size_t k = 0; k < pairs.size(); ++k)
+    if (contacts[k] == 0) I.pair_out[k] = interaction::Wrench{};
   // The saved wrenches are whole (a world is saved between steps, after its force evaluation),
   // so held pairs are not computed again, as in the run that saved it.
   I.held_wrenches_zeroed = false;

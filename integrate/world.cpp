@@ -212,6 +212,18 @@ struct World::Impl {
   };
   std::vector<ChunkWorst> pair_worst;
   std::vector<Vec3> x_at_build;
+  // The plane screen's certificate, a speed-only cache (never checkpointed: it cannot change an
+  // answer). plane_gap[i]: how far grain i's bounding sphere stood from the nearest plane, at its
+  // position at the last list build (x_at_build) and the planes as they were when it was found
+  // (gap_plane_n, gap_plane_o), less a rounding margin. Between builds every grain stays within
+  // skin / 2 of x_at_build (step() rebuilds otherwise), and a plane whose normal is unchanged has
+  // moved by |offset now - offset then| along it: a grain whose gap exceeds both cannot reach a
+  // plane, and its per-plane tests are skipped. Stale after a build, a load, or a plane turned,
+  // added or removed.
+  std::vector<double> plane_gap;
+  std::vector<Vec3> gap_plane_n;
+  std::vector<double> gap_plane_o;
+  bool plane_gap_stale = true;
   // Polyhedron pairs apart along their warm direction: a speed-only cache, never checkpointed
   // (it cannot change an answer), kept only in worlds with polyhedra. travel[i] bounds how far
   // any point of grain i has moved since the run (or load) began: the sum over steps of |dx| plus
@@ -596,6 +608,7 @@ void World::rebuildNeighbours() {
   I.warm = std::move(warm);
   if (I.track_travel) I.apart.assign(I.pairs.size(), -kInf);
   I.x_at_build = s_.x;
+  I.plane_gap_stale = true;
   // Per-particle pair lists in pair order: the force sum then runs in parallel over particles
   // and still adds each particle's terms in one fixed order (bit-identical at any thread count).
   I.carveForces(n, cfg_.threads);
@@ -832,6 +845,30 @@ void World::computeForces() {
   // which walls the grain is tested against, one expression each for the screen below and the
   // wall loops.
   auto reachesPlane = [&](int w, const Vec3& x, double r) { return !(pl_n[w].dot(x) - pl_o[w] > r); };
+  // The plane screen's gaps (Impl::plane_gap), found again where stale.
+  bool gaps_stale = I.plane_gap_stale || I.gap_plane_n.size() != planes_.size() || I.x_at_build.size() != static_cast<size_t>(n);
+  for (int w = 0; !gaps_stale && w < n_planes; ++w) gaps_stale = plane_n[w] != I.gap_plane_n[w];
+  if (gaps_stale && n_planes > 0) {
+    I.gap_plane_n = plane_n, I.gap_plane_o = plane_o;
+    I.plane_gap.resize(n);
+#pragma omp parallel for schedule(static) num_threads(cfg_.threads)
+    for (int i = 0; i < n; ++i) {
+      const Vec3& xb = I.x_at_build[i];
+      double g = std::numeric_limits<double>::infinity(), o_max = 0;
+      for (int w = 0; w < n_planes; ++w) g = std::min(g, pl_n[w].dot(xb) - pl_o[w]), o_max = std::max(o_max, std::abs(pl_o[w]));
+      // The margin covers the rounding of these dots and of reachesPlane's later ones (a few
+      // ulps of |x| + |offset|), and |n| = 1 only to rounding, times how far the grain moves.
+      const double r = s_.bound_r[i];
+      I.plane_gap[i] = g - r - 1e-9 * (xb.cwiseAbs().maxCoeff() + o_max + r + I.skin);
+    }
+    I.plane_gap_stale = false;
+  }
+  double plane_shift = 0;  // m: how far any plane has moved along its normal since the gaps
+  if (n_planes > 0)
+    for (int w = 0; w < n_planes; ++w) plane_shift = std::max(plane_shift, std::abs(pl_o[w] - I.gap_plane_o[w]));
+  // A grain whose gap exceeds this cannot reach any plane: it moved at most skin / 2 since the
+  // build, and the planes at most plane_shift.
+  const double plane_clear = 0.5 * I.skin + plane_shift;
   auto reachesMesh = [&](int w, const Vec3& x, double r) {
     const Vec3 xm = meshes_[w].X.toBody(x);
     const auto& bb = I.mesh_aabb[w];
@@ -874,7 +911,8 @@ void World::computeForces() {
     if (walls && !near_wall) {
       const Vec3 xi = s_.x[i];
       const double ri = s_.bound_r[i];
-      for (int w = 0; w < n_planes && !near_wall; ++w) near_wall = reachesPlane(w, xi, ri);
+      if (n_planes > 0 && !(I.plane_gap[i] > plane_clear))
+        for (int w = 0; w < n_planes && !near_wall; ++w) near_wall = reachesPlane(w, xi, ri);
       for (int w = 0; w < n_meshes && !near_wall; ++w) near_wall = reachesMesh(w, xi, ri);
       // What the wall block adds for such a grain: zero, which still turns a -0 sum into +0.
       if (!near_wall) s_.f[i] += Vec3::Zero(), s_.tau[i] += Vec3::Zero();

@@ -8,6 +8,7 @@
 #include <memory>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "integrate/world.hpp"
@@ -381,6 +382,47 @@ TEST(World, SphereSqueezedInACageFeelsAllSixWallsWithTheHertzForceOfItsOverlap) 
   sum += w.meshLoad(0).force;
   EXPECT_LT(sum.norm(), 1e-9 * F);
   EXPECT_LT((w.state().x[0] - X.position_m).norm(), 1e-9 * r);
+}
+
+// The per-particle loop skips a grain's plane tests while a certificate from the last list build
+// proves it far from every plane (integrate/world.cpp, Impl::plane_gap). A plane moved, turned or
+// added between steps, with the grain at rest and the list unchanged, must still be felt at once,
+// with the Hertz force of the overlap it made.
+TEST(World, PlaneMovedTurnedOrAddedSinceTheListWasBuiltIsFeltAtOnce) {
+  const double r = 0.01, delta = 1e-5, z = 0.05;
+  const laws::Material mat = elastic(1e7);
+  const double E_star = mat.E_Pa / (2 * (1 - mat.nu * mat.nu));
+  const double F = 4.0 / 3.0 * E_star * std::sqrt(r) * std::pow(delta, 1.5);
+  for (const char* change : {"moved", "turned", "added"}) {
+    WorldConfig cfg;
+    cfg.gravity = Vec3::Zero();
+    World w(cfg);
+    const int m = w.addMaterial(mat);
+    const int s = w.addShape(Sphere(r));
+    Pose X;
+    X.position_m = Vec3(r - delta, 0, z);  // 50 mm above the floor, r - delta from the plane x = 0
+    w.addParticle(s, m, X);
+    PlaneWall floor;
+    floor.name = "floor", floor.material = m;
+    w.addPlane(floor);
+    w.setTimeStep(1e-6);
+    w.step(3);
+    ASSERT_EQ(w.planeLoad(0).contacts, 0) << change;
+    int p = 0;
+    if (std::string(change) == "moved") {
+      w.plane(0).X.position_m.z() = z - r + delta;  // offset changed, normal kept
+    } else if (std::string(change) == "turned") {
+      w.plane(0).X.orientation = Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitX());  // offset kept (0)
+    } else {
+      PlaneWall lid = floor;
+      lid.name = "second floor";
+      lid.X.position_m.z() = z - r + delta;
+      p = w.addPlane(lid);
+    }
+    w.step();
+    EXPECT_EQ(w.planeLoad(p).contacts, 1) << "plane " << change << " since the list was built";
+    EXPECT_NEAR(w.planeLoad(p).force.norm(), F, 1e-6 * F) << change;
+  }
 }
 
 // Tri-sphere pairs are computed in the pair loop itself, from sub-sphere centres placed once per

@@ -220,7 +220,7 @@ struct World::Impl {
   // moved by |offset now - offset then| along it: a grain whose gap exceeds both cannot reach a
   // plane, and its per-plane tests are skipped. Stale after a build, a load, or a plane turned,
   // added or removed.
-  std::vector<double> plane_gap;
+  std::vector<float> plane_gap;  // rounded down to a float: 4 B a grain, and still a lower bound
   std::vector<Vec3> gap_plane_n;
   std::vector<double> gap_plane_o;
   bool plane_gap_stale = true;
@@ -859,7 +859,10 @@ void World::computeForces() {
       // The margin covers the rounding of these dots and of reachesPlane's later ones (a few
       // ulps of |x| + |offset|), and |n| = 1 only to rounding, times how far the grain moves.
       const double r = s_.bound_r[i];
-      I.plane_gap[i] = g - r - 1e-9 * (xb.cwiseAbs().maxCoeff() + o_max + r + I.skin);
+      const double gap = g - r - 1e-9 * (xb.cwiseAbs().maxCoeff() + o_max + r + I.skin);
+      float f = static_cast<float>(gap);
+      if (f > gap) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+      I.plane_gap[i] = f;
     }
     I.plane_gap_stale = false;
   }
@@ -1240,7 +1243,7 @@ std::vector<std::pair<std::string, std::size_t>> World::memoryUse() const {
           {"pair_loop_copy", held(I.hot) + held(I.sub_x)},
           {"pairs", pairs},
           {"wall_contacts", walls},
-          {"other", held(I.x_at_build) + held(I.travel) + held(I.x_end) + held(I.q_end)}};
+          {"other", held(I.x_at_build) + held(I.travel) + held(I.x_end) + held(I.q_end) + held(I.plane_gap)}};
 }
 
 std::vector<WallContact> World::meshContacts(int w) const {

@@ -867,8 +867,7 @@ void World::computeForces() {
     I.plane_gap_stale = false;
   }
   double plane_shift = 0;  // m: how far any plane has moved along its normal since the gaps
-  if (n_planes > 0)
-    for (int w = 0; w < n_planes; ++w) plane_shift = std::max(plane_shift, std::abs(pl_o[w] - I.gap_plane_o[w]));
+  for (int w = 0; w < n_planes; ++w) plane_shift = std::max(plane_shift, std::abs(pl_o[w] - I.gap_plane_o[w]));
   // A grain whose gap exceeds this cannot reach any plane: it moved at most skin / 2 since the
   // build, and the planes at most plane_shift.
   const double plane_clear = 0.5 * I.skin + plane_shift;
@@ -896,8 +895,12 @@ void World::computeForces() {
     for (int a = I.adj_off[i]; a < I.adj_off[i + 1]; ++a) {
       const int k = I.adj[a] >> 1;
       const interaction::Wrench& o = I.pair_out[k];
-      // Without branches (which side a pair's grain is on follows no pattern): fi - F is
-      // fi + (-1 F) in IEEE arithmetic, the same bits.
+      // Every listed pair, touching or not: one that is not holds a zero wrench (written when its
+      // contact ended), and +0 added to a sum that starts at m g and 0, so is never -0, changes
+      // no bit. With a branch on pair_contacts instead, which follows no pattern where most pairs
+      // touch, this pass took 11.5 s on benchmark A, against 7.9 s. The side is selected, not
+      // branched on:
+      // fi - F is fi + (-1 F) in IEEE arithmetic, the same bits.
       const bool as_j = I.adj[a] & 1;
       fi += (as_j ? 1.0 : -1.0) * o.F_B;
       ti += as_j ? o.tau_B : o.tau_A;
@@ -907,8 +910,8 @@ void World::computeForces() {
     // Most grains are far from every wall and held no wall contact last step: for them the wall
     // code below would find nothing and change nothing, so a screen of the reach tests alone
     // skips it. (Run for every grain, the wall block's set-up and its plane loop, which reloaded
-    // the planes through the closure at every test, were 13 % of benchmark A's samples: perf,
-    // 2026-12-22.)
+    // the planes through the closure at every test, were about 16 % of benchmark A's samples:
+    // perf, 2026-12-22.)
     const bool held_walls = cursor < prev.size() && prev[cursor].owner == i;
     bool near_wall = held_walls;
     if (walls && !near_wall) {
@@ -1122,8 +1125,8 @@ void World::step(int nsteps) {
     // The rotations in a loop of their own (the same static schedule, so each thread turns the
     // grains it kicked: no barrier needed). In the kick-and-drift loop, a sphere's rotation (two
     // square roots and seven divisions in one dependent chain) was 18 % of benchmark A's samples
-    // (perf, 2026-12-22): the loop's other work left the core room for little more than one
-    // grain's chain at a time. Alone, several grains' chains overlap.
+    // (perf, 2026-12-22). Alone, more grains' chains can overlap: benchmark A's integrate phase
+    // 6.15 -> 5.73 s.
     if (!track) {
 #pragma omp for schedule(static)
       for (int i = 0; i < n; ++i) s_.q[i] = rotateFree(s_.q[i], s_.L[i], s_.inv_inertia[i], h);

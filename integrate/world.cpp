@@ -896,10 +896,10 @@ void World::computeForces() {
       const int k = I.adj[a] >> 1;
       const interaction::Wrench& o = I.pair_out[k];
       // Every listed pair, touching or not: one that is not holds a zero wrench (written when its
-      // contact ended), and +0 added to a sum that starts at m g and 0, so is never -0, changes
-      // no bit. With a branch on pair_contacts instead, which follows no pattern where most pairs
-      // touch, this pass took 11.5 s on benchmark A, against 7.9 s. The side is selected, not
-      // branched on:
+      // contact ended), and +0 added to a sum that starts at m g and 0, so is never -0 (unless
+      // gravity has a -0 component: docs/engine.md, "The per-grain pass"), changes no bit. With a
+      // branch on pair_contacts instead, which follows no pattern where most pairs touch, this
+      // pass took 11.5 s on benchmark A, against 7.9 s. The side is selected, not branched on:
       // fi - F is fi + (-1 F) in IEEE arithmetic, the same bits.
       const bool as_j = I.adj[a] & 1;
       fi += (as_j ? 1.0 : -1.0) * o.F_B;

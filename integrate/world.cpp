@@ -851,11 +851,13 @@ void World::computeForces() {
   if (gaps_stale && n_planes > 0) {
     I.gap_plane_n = plane_n, I.gap_plane_o = plane_o;
     I.plane_gap.resize(n);
+    double o_max = 0;  // m: the largest plane offset, for the margin
+    for (int w = 0; w < n_planes; ++w) o_max = std::max(o_max, std::abs(pl_o[w]));
 #pragma omp parallel for schedule(static) num_threads(cfg_.threads)
     for (int i = 0; i < n; ++i) {
       const Vec3& xb = I.x_at_build[i];
-      double g = std::numeric_limits<double>::infinity(), o_max = 0;
-      for (int w = 0; w < n_planes; ++w) g = std::min(g, pl_n[w].dot(xb) - pl_o[w]), o_max = std::max(o_max, std::abs(pl_o[w]));
+      double g = std::numeric_limits<double>::infinity();
+      for (int w = 0; w < n_planes; ++w) g = std::min(g, pl_n[w].dot(xb) - pl_o[w]);
       // The margin covers the rounding of these dots and of reachesPlane's later ones (a few
       // ulps of |x| + |offset|), and |n| = 1 only to rounding, times how far the grain moves.
       const double r = s_.bound_r[i];

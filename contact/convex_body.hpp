@@ -53,8 +53,12 @@ Status satConvex(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& hit
 /// step's normal) only orders the search: the answer does not depend on it beyond rounding ties.
 /// coherent: first try the facet guess_W points at, accepted only when certified minimal (the
 /// same answer, counted as sat_coherent); otherwise, and when false, the full search.
+/// facet (optional, in/out): in, last step's facet as 1 + its rank in the search's tie order
+/// (A's faces, then B's, then edge pairs a * |B's edges| + b), 0 for none; with coherent, tried
+/// first, on the same terms as guess_W's facet (any value is safe: only a certified facet is
+/// taken). Out: the reported contact's facet so coded, or 0 when none is reported.
 Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& hit, Vec3* sep_W,
-                    const Vec3* guess_W = nullptr, bool coherent = false);
+                    const Vec3* guess_W = nullptr, bool coherent = false, int* facet = nullptr);
 
 /// Contact point of two overlapping polytopes (polyhedra/triangles) given the A->B normal.
 Vec3 polytopeContactPoint(const ConvexBody& A, const ConvexBody& B, const Vec3& n, double depth);

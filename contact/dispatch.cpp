@@ -69,6 +69,7 @@ Status swapped(const ShapeRef& a, const Pose& Xa, const ShapeRef& b, const Pose&
   Vec3 w;
   NarrowphaseOptions o2 = opt;
   if (opt.warm_dir) w = -*opt.warm_dir, o2.warm_dir = &w;
+  o2.sat_facet = nullptr;  // coded in A's and B's order, which the swap reverses
   const Status s = F(b, Xb, a, Xa, o2, m);
   if (opt.warm_dir) *opt.warm_dir = -w;
   m.flip();
@@ -131,7 +132,7 @@ Status polyPoly(const ShapeRef& a, const Pose& Xa, const ShapeRef& b, const Pose
   Contact c;
   bool hit = false;
   Vec3 sep;
-  const Status s = detail::satPolyhedra(A, B, c, hit, &sep, opt.warm_dir, opt.sat_coherent);
+  const Status s = detail::satPolyhedra(A, B, c, hit, &sep, opt.warm_dir, opt.sat_coherent, opt.sat_facet);
   if (s != Status::Ok) return s;
   if (hit) {
     c.sub_a = c.sub_b = c.feature_b = 0;

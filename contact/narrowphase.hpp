@@ -104,6 +104,10 @@ struct NarrowphaseOptions {
   /// Polyhedron pairs: try the facet warm_dir points at before searching, kept only when
   /// certified minimal (contact/sat_pruned.cpp). Off: every query searches (the same answers).
   bool sat_coherent = true;
+  /// In/out (polyhedron pairs, with sat_coherent): last step's minimum facet, as satPolyhedra
+  /// codes it (contact/convex_body.hpp; 0: none), tried before last step's normal is searched for
+  /// a facet. Only a guess: it orders the work and never changes an answer, so it need not be saved.
+  int* sat_facet = nullptr;
   /// Out (polyhedron pairs): when warm_dir proved the pair separated, the gap along it [m] (the
   /// caller may skip the pair while the bodies' motion stays below it); else left as it is.
   double* warm_gap = nullptr;
@@ -123,6 +127,7 @@ struct NarrowphaseCounters {
   long sat_queries = 0;        ///< polyhedron pairs that reached the SAT cell (sat_pruned.cpp)
   long sat_fallbacks = 0;      ///< ... of which had no overlap certificate: the unpruned SAT decided
   long sat_coherent = 0;       ///< ... of which last step's facet was certified minimal (no search)
+  long sat_hinted = 0;         ///< ... of which that facet was the pair's kept index (sat_facet)
 };
 NarrowphaseCounters& narrowphaseCounters();
 

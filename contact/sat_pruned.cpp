@@ -90,8 +90,10 @@ struct PlacedEdge {
 }  // namespace
 
 Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& hit, Vec3* sep_W, const Vec3* guess_W,
-                    bool coherent) {
+                    bool coherent, int* facet) {
   hit = false;
+  const int hint = facet ? *facet : 0;
+  if (facet) *facet = 0;  // set again below when a contact is reported
   ++narrowphaseCounters().sat_queries;
   if (A.kind != ShapeKind::Polyhedron || B.kind != ShapeKind::Polyhedron) return Status::Unsupported;
   // Everything in A's body frame: A's data is used as stored, B's vertices and planes are placed
@@ -121,8 +123,12 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
     if (sep_W) *sep_W = A.R * n_A;
     return Status::Ok;
   };
+  // The reported facet's rank in the full search's tie order (A's faces, B's faces, edge pairs),
+  // handed back as next step's hint.
+  long best_rank = -1;
   auto report = [&](const Vec3& p_A) {
     hit = true;
+    if (facet) *facet = static_cast<int>(best_rank + 1);
     c.normal = A.R * best;
     c.depth_m = U;
     c.point_m = A.p + A.R * p_A;
@@ -178,10 +184,75 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
     return true;
   };
 
-  // Coherent path (see the top of the file): last step's facet, certified minimal, or nothing.
-  auto coherentFacet = [&]() -> bool {
-    thread_local std::vector<Vec3> base;
+  // Coherent path (see the top of the file): a facet certified minimal, or nothing. Each try
+  // builds the facet's base polygon (points of M = A - B), computes its overlap and normal by the
+  // full search's own expressions, and certifies: U, best and best_rank are set only on success.
+  const long nfa_c = static_cast<long>(nA.size()), nfb_c = static_cast<long>(SB.faceNormals().size());
+  const long neb_c = static_cast<long>(eB.size());
+  thread_local std::vector<Vec3> base;
+  auto certify = [&](const Vec3& n, double ov, long rank) {
+    if (!(ov > tol)) return false;  // touching or separated: the full search decides
+    const Vec3 z = vA[argminDot(vA, n)] - vB[argminDot(vB, -n)];  // M's extreme along -n
+    if (!pyramidHoldsBall(base.data(), static_cast<int>(base.size()), z, n, ov, tol)) return false;
+    U = ov, best = n, best_rank = rank;
+    return true;
+  };
+  // A's face fa: base = that face - B's deepest vertex. ov: the face's overlap, which bounds
+  // the depth from above (so ov <= tol means no contact to certify).
+  auto tryFaceA = [&](int fa, double& ov) {
+    const Vec3& n = nA[fa];
+    const int kb = argminDot(vB, n);  // the minimum is minDot's to the bit: the same dots
+    ov = dA[fa] - n.dot(vB[kb]);
+    const Vec3 b = vB[kb];
     base.clear();
+    for (int k = SA.faceStart()[fa]; k < SA.faceStart()[fa + 1]; ++k) base.push_back(vA[SA.faceIndex()[k]] - b);
+    return certify(n, ov, fa);
+  };
+  // B's face fb: base = A's deepest vertex - that face; the axis A -> B is -n_B.
+  auto tryFaceB = [&](int fb, double& ov) {
+    Vec3 nb;
+    double db;
+    placeFaceB(fb, nb, db);
+    const int ka = argminDot(vA, nb);
+    ov = db - nb.dot(vA[ka]);
+    const Vec3 a = vA[ka];
+    base.clear();
+    for (int k = SB.faceStart()[fb]; k < SB.faceStart()[fb + 1]; ++k) base.push_back(a - vB[SB.faceIndex()[k]]);
+    return certify(-nb, ov, nfa_c + fb);
+  };
+  // A's edge ea and B's edge eb, given their facet axis n and overlap ov: base = the
+  // parallelogram of their differences, in cyclic order.
+  auto certifyEdgePair = [&](int ea, int eb, const Vec3& n, double ov) {
+    const auto& EA = SA.edges();
+    const auto& EB = SB.edges();
+    const Vec3 &a0 = vA[EA[ea][0]], &a1 = vA[EA[ea][1]], &b0 = vB[EB[eb][0]], &b1 = vB[EB[eb][1]];
+    base.clear();
+    base.push_back(a0 - b0), base.push_back(a1 - b0), base.push_back(a1 - b1), base.push_back(a0 - b1);
+    return certify(n, ov, nfa_c + nfb_c + static_cast<long>(ea) * neb_c + eb);
+  };
+
+  // Last step's facet by its rank (the caller's hint), tried before any search: in a settled
+  // bed most held contacts keep their minimum facet. The hint is only a guess (any value is
+  // safe: out of range, or no longer a facet, it is passed over), so a certified answer is the
+  // one the search below or the full search would give.
+  auto hintedFacet = [&]() -> bool {
+    const long h = static_cast<long>(hint) - 1;
+    if (h < 0) return false;
+    double ov;
+    if (h < nfa_c) return tryFaceA(static_cast<int>(h), ov);
+    if (h < nfa_c + nfb_c) return tryFaceB(static_cast<int>(h - nfa_c), ov);
+    const long e = h - nfa_c - nfb_c;
+    const long ea = e / neb_c, eb = e % neb_c;
+    if (ea >= static_cast<long>(eA.size())) return false;
+    const auto& ga = eA[ea];
+    const PlacedEdge gb = placeEdgeB(static_cast<int>(eb));
+    Vec3 n;
+    if (!arcsCross(ga, gb) || !edgeFacet(ga, gb, n, ov)) return false;  // no longer a facet of M
+    return certifyEdgePair(static_cast<int>(ea), static_cast<int>(eb), n, ov);
+  };
+
+  // Last step's normal d0: the face it points at, else an edge pair near it.
+  auto coherentFacet = [&]() -> bool {
     int fa = 0, fb = 0;
     double align_a = nA[0].dot(d0);
     for (int f = 1; f < static_cast<int>(nA.size()); ++f)
@@ -196,30 +267,12 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
     // face. A looser bound (0.014 rad) offered edge contacts near a face as faces, and 45 % of the
     // face offers failed before the edge pair was tried.
     constexpr double kAligned = 1 - 2e-6;  // cos of 2e-3 rad
-    auto certify = [&](const Vec3& n, double ov) {
-      if (!(ov > tol)) return false;  // touching or separated: the full search decides
-      const Vec3 z = vA[argminDot(vA, n)] - vB[argminDot(vB, -n)];  // M's extreme along -n
-      if (!pyramidHoldsBall(base.data(), static_cast<int>(base.size()), z, n, ov, tol)) return false;
-      U = ov, best = n;
-      return true;
-    };
-    if (align_a >= align_b && align_a > kAligned) {  // A's face: base = that face - B's deepest vertex
-      const Vec3& n = nA[fa];
-      const int kb = argminDot(vB, n);  // the minimum is minDot's to the bit: the same dots
-      const double ov = dA[fa] - n.dot(vB[kb]);
-      const Vec3 b = vB[kb];
-      for (int k = SA.faceStart()[fa]; k < SA.faceStart()[fa + 1]; ++k) base.push_back(vA[SA.faceIndex()[k]] - b);
-      if (certify(n, ov)) return true;
+    double ov;
+    if (align_a >= align_b && align_a > kAligned) {
+      if (tryFaceA(fa, ov)) return true;
       if (!(ov > tol)) return false;  // the depth is at most this face's overlap: no contact to certify
-    } else if (align_b > kAligned) {  // B's face: base = A's deepest vertex - that face
-      Vec3 nb;
-      double db;
-      placeFaceB(fb, nb, db);
-      const int ka = argminDot(vA, nb);
-      const double ov = db - nb.dot(vA[ka]);
-      const Vec3 a = vA[ka];
-      for (int k = SB.faceStart()[fb]; k < SB.faceStart()[fb + 1]; ++k) base.push_back(a - vB[SB.faceIndex()[k]]);
-      if (certify(-nb, ov)) return true;
+    } else if (align_b > kAligned) {
+      if (tryFaceB(fb, ov)) return true;
       if (!(ov > tol)) return false;
     }
     // An edge pair at A's support vertex along d0 and B's along -d0: last step's, or (after a
@@ -227,8 +280,6 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
     // on a face.
     const int ia = argminDot(vA, -d0), ib = argminDot(vB, d0);
     if (!(d0.dot(vA[ia]) - d0.dot(vB[ib]) > tol)) return false;  // overlap along d0 bounds the depth
-    const auto& EA = SA.edges();
-    const auto& EB = SB.edges();
     // B's edges at ib, their Gauss-map ends placed; the arc normal only when a pair needs it
     // (the same products as placeEdgeB, so the same crossing decisions as the full search).
     struct Inc {
@@ -242,7 +293,7 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
       const auto& g = eB[e];
       inc.push_back({PlacedEdge{-(R * g.u), -(R * g.w), Vec3::Zero(), g.half, e}, false});
     }
-    double al = -2, ov = 0;
+    double al = -2, ove = 0;
     Vec3 n;
     int ba = -1, bb = -1;
     for (int k = SA.vertexEdgeStart()[ia]; k < SA.vertexEdgeStart()[ia + 1]; ++k) {
@@ -256,19 +307,19 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
         Vec3 ne;
         double oe;
         if (!aStraddlesB(ga, gb, cba) || !edgeFacet(ga, gb, ne, oe)) continue;
-        if (ne.dot(d0) > al) al = ne.dot(d0), ba = e, bb = gb.edge, n = ne, ov = oe;
+        if (ne.dot(d0) > al) al = ne.dot(d0), ba = e, bb = gb.edge, n = ne, ove = oe;
       }
     }
     if (ba < 0) return false;
-    const Vec3 &a0 = vA[EA[ba][0]], &a1 = vA[EA[ba][1]], &b0 = vB[EB[bb][0]], &b1 = vB[EB[bb][1]];
-    base = {a0 - b0, a1 - b0, a1 - b1, a0 - b1};  // the parallelogram, in cyclic order
-    return certify(n, ov);
+    return certifyEdgePair(ba, bb, n, ove);
   };
-  if (coherent && guessed && coherentFacet()) {
+  const bool by_hint = coherent && hint > 0 && hintedFacet();
+  if (by_hint || (coherent && guessed && coherentFacet())) {
     // Overlap is certified (the ball of radius U > tol about the origin lies in A - B), so the
     // full search's point-in-both certificate would hold or its every-edge-pair fallback would
     // return this same facet: either way this point.
     ++narrowphaseCounters().sat_coherent;
+    if (by_hint) ++narrowphaseCounters().sat_hinted;
     return report(polytopeContactPointOf(vA, vB, best, U, LA, Vec3::Zero()));
   }
 
@@ -288,7 +339,6 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
   // Ties (the contract): the lowest face index of A, then of B, then edge pairs. Each axis has a
   // rank in that order; an equal overlap replaces the best only from a lower rank, so the order
   // in which the pruning visits the faces does not show in the answer.
-  long best_rank = -1;
   const long nfa = static_cast<long>(nA.size()), nfb = static_cast<long>(nB.size());
   auto offer = [&](double ov, long rank, const Vec3& n) {
     if (ov < U || (ov == U && rank < best_rank)) U = ov, best = n, best_rank = rank;

@@ -231,6 +231,11 @@ struct World::Impl {
   // along its (fixed, world) warm direction stays apart along it while the two grains' travel
   // since then is below g; apart[k] holds g + both travels at that check, less a margin, or -inf.
   std::vector<double> travel, apart;
+  // Polyhedron pairs: last step's minimum facet (NarrowphaseOptions::sat_facet), tried first by
+  // the SAT cell. Another speed-only cache, kept in the same worlds: any value gives the same
+  // answer (only a certified facet is taken), so it is carried over at a rebuild but never
+  // checkpointed, and a loaded world starts without it. 4 B a listed pair.
+  std::vector<int> facet;
   // Where each grain was left by the last drift: a pose changed from outside between steps
   // (state() is writable) would escape `travel`, so it clears every pair's certificate.
   std::vector<Vec3> x_end;
@@ -464,6 +469,7 @@ void World::rebuildNeighbours() {
   const Span<std::uint16_t> old_mask = I.slot_mask;
   const bool warm_on = needsWarm();
   std::vector<Vec3> warm;
+  std::vector<int> facet;
   // History slots a pair of grains i and j needs: one per pair of their sub-bodies.
   auto capOf = [&](int i, int j) { return maxSub(refs_[s_.shape[i]].kind) * maxSub(refs_[s_.shape[j]].kind); };
   // The new list goes into the force region: its wrenches and per-grain lists are rebuilt below
@@ -570,6 +576,7 @@ void World::rebuildNeighbours() {
     for (int u = 0; u < team; ++u) slots_of[u + 1] += slots_of[u];
     Impl::carveList(I.force_mem, cnt[n], static_cast<size_t>(slots_of[team]), pairs, hist, contacts, mask);
     warm.assign(warm_on ? pairs.size() : 0, Vec3::Zero());
+    facet.assign(I.facet.empty() ? 0 : pairs.size(), 0);
     // One iteration per range of the first region, whatever team this region gets.
 #pragma omp parallel for schedule(static, 1) num_threads(team)
     for (int t = 0; t < team; ++t) {
@@ -590,6 +597,7 @@ void World::rebuildNeighbours() {
           if (o < old_pairs.size() && old_pairs[o].i == p.i && old_pairs[o].j == p.j) {
             std::uninitialized_copy_n(old_hist.data() + old_pairs[o].hist_off, p.cap, dst);
             if (!warm.empty() && !I.warm.empty()) warm[k] = I.warm[o];
+            if (!facet.empty() && o < I.facet.size()) facet[k] = I.facet[o];
             contacts[k] = old_contacts[o];
             // A pair of several slots had them in the old list too, which then had masks.
             if (p.cap > 1) mask[k] = old_mask[o];
@@ -606,6 +614,7 @@ void World::rebuildNeighbours() {
   I.list_mem.swap(I.force_mem);
   I.pairs = pairs, I.hist = hist, I.pair_contacts = contacts, I.slot_mask = mask;
   I.warm = std::move(warm);
+  I.facet = std::move(facet);
   if (I.track_travel) I.apart.assign(I.pairs.size(), -kInf);
   I.x_at_build = s_.x;
   I.plane_gap_stale = true;
@@ -671,8 +680,10 @@ void World::computeForces() {
     I.x_end = I.track_travel ? s_.x : std::vector<Vec3>{};
     I.q_end = I.track_travel ? s_.q : std::vector<Quat>{};
     I.apart.assign(I.track_travel ? np : 0, -kInf);
+    I.facet.assign(I.track_travel ? np : 0, 0);
   }
   if (I.track_travel && I.apart.size() != static_cast<size_t>(np)) I.apart.assign(np, -kInf);
+  if (I.track_travel && I.facet.size() != static_cast<size_t>(np)) I.facet.assign(np, 0);
   // Analytic cells switched off since the list was built (a benchmark comparing backends): the
   // generic path warm-starts from here, as from a new list.
   if (needsWarm() && I.warm.size() != static_cast<size_t>(np)) I.warm.assign(np, Vec3::Zero());
@@ -770,7 +781,7 @@ void World::computeForces() {
       NarrowphaseOptions opt = cfg_.narrowphase;
       opt.warm_dir = I.warm.empty() ? nullptr : &I.warm[k];
       double gap = 0;
-      if (poly_poly) opt.warm_gap = &gap;
+      if (poly_poly) opt.warm_gap = &gap, opt.sat_facet = I.facet.empty() ? nullptr : &I.facet[k];
       st = collide(refs_[s_.shape[p.i]], poseOf(s_, p.i), refs_[s_.shape[p.j]], poseOf(s_, p.j), opt, m);
       // Margin 1e-9 of the grains' size: the early out's own rounding is ~1e-16 of it.
       if (poly_poly)
@@ -1240,7 +1251,7 @@ std::vector<std::pair<std::string, std::size_t>> World::memoryUse() const {
                                 held(s.inv_mass) + held(s.inv_inertia) + held(s.shape) + held(s.material) + held(s.mass) +
                                 held(s.bound_r) + held(s.hertz_r) + held(s.inertia_mean) + held(s.inertia) + held(s.fixed);
   const std::size_t pairs = I.list_mem.capacity() + I.force_mem.capacity() + held(I.warm) + held(I.pair_worst) +
-                            held(I.apart) + held(I.adj_off);
+                            held(I.apart) + held(I.facet) + held(I.adj_off);
   std::size_t walls = held(I.wall_worst) + held(I.wall_chunk) + held(I.wall_next);
   for (const auto& c : I.wall_chunk) walls += held(c);
   for (const auto& c : I.wall_next) walls += held(c);

@@ -38,6 +38,7 @@ NarrowphaseCounters allThreadCounters(int threads) {
       s.sat_queries += c.sat_queries;
       s.sat_fallbacks += c.sat_fallbacks;
       s.sat_coherent += c.sat_coherent;
+      s.sat_hinted += c.sat_hinted;
     }
   }
   return s;
@@ -122,6 +123,7 @@ WheelBenchResult runWheelBench(const WheelBenchParams& p) {
   r.sat_queries = nc1.sat_queries - nc0.sat_queries;
   r.sat_fallbacks = nc1.sat_fallbacks - nc0.sat_fallbacks;
   r.sat_coherent = nc1.sat_coherent - nc0.sat_coherent;
+  r.sat_hinted = nc1.sat_hinted - nc0.sat_hinted;
   r.neighbour_rebuilds = w.neighbourRebuilds() - reb0;
   r.us_per_grain_step = 1e6 * r.wall_s / (static_cast<double>(r.grains) * p.steps);
   r.contacts_per_particle = contacts / p.steps;

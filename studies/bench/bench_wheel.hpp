@@ -37,6 +37,7 @@ struct WheelBenchResult {
   long generic_queries = 0, epa_fallbacks = 0;           ///< narrowphase counters, all threads
   long sat_queries = 0, sat_fallbacks = 0;               ///< polyhedron pairs by the pruned SAT
   long sat_coherent = 0;                                 ///< ... answered by last step's certified facet
+  long sat_hinted = 0;                                   ///< ... of which found by the pair's kept facet index
   std::string json() const;
 };
 

@@ -88,7 +88,7 @@ INTERLOCK_JSON_FIELDS(SettleBenchResult, shape, particles, steps, threads, dt_s,
                       dense_particle_steps_per_s, contacts_per_particle, neighbour_rebuilds, peak_rss_mb, state_hash)
 INTERLOCK_JSON_FIELDS(WheelBenchResult, shape, backend, grains, threads, slip, dt_s, warmup_s, warmup_steps, steps,
                       wall_s, us_per_grain_step, contacts_per_particle, wheel_contacts, neighbour_rebuilds,
-                      generic_queries, epa_fallbacks, sat_queries, sat_fallbacks, sat_coherent, wheel_x_m, sinkage_m, peak_rss_mb, warm_state, state_hash)
+                      generic_queries, epa_fallbacks, sat_queries, sat_fallbacks, sat_coherent, sat_hinted, wheel_x_m, sinkage_m, peak_rss_mb, warm_state, state_hash)
 }  // namespace
 void to_json(json& j, const CaseResult& r) {
   j = r.summary;

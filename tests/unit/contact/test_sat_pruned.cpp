@@ -192,3 +192,83 @@ TEST(PrunedSat, AFacetThatIsNotTheMinimumIsNeverCertified) {
   EXPECT_GT(offers, 10000);
   EXPECT_GT(certified, 200) << certified << " of " << offers;  // 380 of 18,630 when written
 }
+
+// Last step's facet by its index (the pair's hint): every code a pair could hold -- each face of
+// either body, each edge pair, and values out of range -- must give the full search's answer to
+// the bit. Only a certified facet may be taken, so a hint that is not the minimum facet must be
+// passed over; a wrongly taken one would show as another depth or normal.
+namespace {
+Answer hinted(const scenes::PairCase& pc, int& facet, long* certified = nullptr) {
+  const detail::ConvexBody A(pc.a.ref(), pc.Xa), B(pc.b.ref(), pc.Xb);
+  Answer r;
+  const long before = narrowphaseCounters().sat_coherent;
+  EXPECT_EQ(detail::satPolyhedra(A, B, r.c, r.hit, &r.sep, nullptr, true, &facet), Status::Ok);
+  if (certified) *certified += narrowphaseCounters().sat_coherent - before;
+  return r;
+}
+}  // namespace
+
+TEST(PrunedSat, AHintedFacetThatIsNotTheMinimumIsPassedOverAndTheMinimumTaken) {
+  scenes::RandomPairConfig rc;
+  rc.seed = 2028;
+  long offers = 0, certified = 0, contacts = 0;
+  for (const auto& pc : scenes::randomPairs(scenes::PairType::PolyPoly, 300, rc)) {
+    int code_full = -7;
+    const Answer full = hinted(pc, code_full);  // -7: no hint (h < 0); the full search
+    const auto& SA = pc.a.ref().as<ConvexPolyhedron>();
+    const auto& SB = pc.b.ref().as<ConvexPolyhedron>();
+    const int nfa = static_cast<int>(SA.faceNormals().size()), nfb = static_cast<int>(SB.faceNormals().size());
+    const int codes = nfa + nfb + static_cast<int>(SA.edgeGeom().size() * SB.edgeGeom().size());
+    // The code the search hands back names the facet it reported, or none when apart.
+    ASSERT_EQ(code_full > 0, full.hit) << pc.tag;
+    ASSERT_LE(code_full, codes) << pc.tag;
+    contacts += full.hit;
+    for (int code = 0; code <= codes + 2; ++code) {
+      int facet = code;
+      const Answer with = hinted(pc, facet, &certified);
+      expectBitIdentical(with, full, pc.tag + " hint " + std::to_string(code));
+      EXPECT_EQ(facet, code_full) << pc.tag << " hint " << code;
+      ++offers;
+    }
+    for (int code : {-1, codes + 1000, 1 << 30}) {  // nonsense: ignored
+      int facet = code;
+      expectBitIdentical(hinted(pc, facet), full, pc.tag + " hint " + std::to_string(code));
+    }
+  }
+  EXPECT_GT(contacts, 100);
+  EXPECT_GT(offers, 100000);
+  // Each contact's own facet is certified when offered: at least one taken offer per contact
+  // that a certificate can hold (a test of only declined hints could not fail).
+  EXPECT_GT(certified, contacts * 3 / 4) << certified << " of " << offers << " offers, " << contacts << " contacts";
+}
+
+// The hint as a held contact uses it: the facet reported one step is the next step's hint.
+// After a small motion it is usually still the minimum, so it is taken without a search, and
+// the answer is the search's to the bit.
+TEST(PrunedSat, LastStepsFacetByIndexAfterASmallMotionIsTakenAndIsTheSearchsAnswerToTheBit) {
+  scenes::RandomPairConfig rc;
+  rc.seed = 2029;
+  std::uint64_t st = 11;
+  long contacts = 0, certified = 0;
+  for (auto pc : scenes::randomPairs(scenes::PairType::PolyPoly, 3000, rc)) {
+    int facet = 0;
+    const Answer last = hinted(pc, facet);
+    if (!last.hit || last.c.depth_m < 1e-6 * pc.size_m) continue;
+    const Vec3 axis = scenes::randomRotation(st) * Vec3::UnitX();
+    pc.Xb.orientation = (Quat(Eigen::AngleAxisd(1e-3, axis)) * pc.Xb.orientation).normalized();
+    pc.Xb.position_m += 1e-4 * pc.size_m * (scenes::randomRotation(st) * Vec3::UnitX());
+    const Answer full = searched(pc, nullptr, false);
+    const Answer fast = hinted(pc, facet, &certified);  // no normal given: the hint alone
+    expectBitIdentical(fast, full, pc.tag);
+    // The search's own agreement with the unpruned reference is the tests' above. (Its point
+    // against polytopeContactPoint's, found in the world frame, is not compared here: on one pair
+    // of this seed a vertex lies at the edge of the contact slab, inside in one frame and outside
+    // in the other, and the two points differ by 5e-4 of the grain size.)
+    const Answer ref = reference(pc);
+    ASSERT_EQ(fast.hit, ref.hit) << pc.tag;
+    if (fast.hit) EXPECT_NEAR(fast.c.depth_m, ref.c.depth_m, 1e-12 * pc.size_m) << pc.tag;
+    contacts += full.hit;
+  }
+  ASSERT_GT(contacts, 1000);
+  EXPECT_GT(certified, contacts * 3 / 4) << certified << " of " << contacts;
+}

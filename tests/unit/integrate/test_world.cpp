@@ -532,9 +532,10 @@ TEST(World, PolyhedronPairsKeptApartByTheGapCacheStillMeetWhenMovedOrDrifting) {
 // angular grains resumed from a checkpoint, or stepped on another number of threads (from the
 // start or changed between steps), must still reach the uninterrupted run's state bit for bit.
 TEST(World, AngularPileResumedOrThreadedMatchesTheUninterruptedRunBitForBit) {
-  auto build = [](int threads) {
+  auto build = [](int threads, bool coherent = true) {
     WorldConfig cfg;
     cfg.threads = threads;
+    cfg.narrowphase.sat_coherent = coherent;
     auto w = std::make_unique<World>(cfg);
     laws::Material mat = elastic(5e7);
     mat.restitution = 0.5, mat.friction = 0.5;
@@ -598,5 +599,11 @@ TEST(World, AngularPileResumedOrThreadedMatchesTheUninterruptedRunBitForBit) {
     alternating->step(1000);
   }
   EXPECT_EQ(alternating->stateHash(), straight);
+  // Every query searched in full: last step's facet (by its normal, or by the index each pair
+  // keeps and carries over a list rebuild, but never saves) only saves the search. The resumed
+  // runs above start without those indices.
+  auto searched = build(2, false);
+  searched->step(16000);
+  EXPECT_EQ(searched->stateHash(), straight);
   EXPECT_GT(settled_contacts, 1.0) << "the pile must be in contact for this to test anything";
 }

@@ -122,13 +122,22 @@ Status sphereTriangle(const ShapeRef& a, const Pose& Xa, const ShapeRef& b, cons
 }
 // Polyhedron pairs: the exact SAT with pruning (sat_pruned.cpp), after the same exact warm-start
 // early out as the generic path (last step's separating direction or normal). The early out goes
-// first: in the quick wheel bed 73 % of the listed polyhedron pairs are apart and it settles them
-// (asking the coherent path first measured 0.83x, 2026-12-20).
+// first for pairs that were apart: in the quick wheel bed 73 % of the listed polyhedron pairs are
+// apart and it settles them (asking the coherent path first measured 0.83x, 2026-12-20). A pair
+// that held a contact last step (it holds that contact's facet) goes straight to the cell: its
+// facet is most often still the minimum, and last step's normal is not a separating direction
+// while it is. Either order gives the same contacts (both tests are exact); only the warm
+// direction left behind by a pair that has just come apart differs (the cell's separating axis,
+// not last step's normal), and that orders searches without changing an answer.
 Status polyPoly(const ShapeRef& a, const Pose& Xa, const ShapeRef& b, const Pose& Xb,
                 const NarrowphaseOptions& opt, Manifold& out) {
   if (!opt.analytic) return generic(a, Xa, b, Xb, opt, out);
   const detail::ConvexBody A(a, Xa), B(b, Xb);
-  if (detail::warmDirSeparates(A, B, opt.warm_dir, opt.warm_gap)) return Status::Ok;
+  const bool held = opt.sat_coherent && opt.sat_facet && *opt.sat_facet > 0;
+  if (!held && detail::warmDirSeparates(A, B, opt.warm_dir, opt.warm_gap)) {
+    if (opt.sat_facet) *opt.sat_facet = 0;
+    return Status::Ok;
+  }
   Contact c;
   bool hit = false;
   Vec3 sep;

@@ -39,9 +39,12 @@ Vec3 polytopeContactPoint(const ConvexBody& A, const ConvexBody& B, const Vec3& 
 Vec3 polytopeContactPointOf(const std::vector<Vec3>& VA, const std::vector<Vec3>& VB, const Vec3& n, double depth,
                             double L, const Vec3& origin) {
   using geom2::Vec2;
+  // Each vertex's height along n, found once: the slab below selects by the same values.
+  thread_local std::vector<double> hVA, hVB;
+  hVA.resize(VA.size()), hVB.resize(VB.size());
   double hA = -1e300, hB = 1e300;
-  for (const auto& x : VA) hA = std::max(hA, n.dot(x));
-  for (const auto& x : VB) hB = std::min(hB, n.dot(x));
+  for (size_t i = 0; i < VA.size(); ++i) hA = std::max(hA, hVA[i] = n.dot(VA[i]));
+  for (size_t i = 0; i < VB.size(); ++i) hB = std::min(hB, hVB[i] = n.dot(VB[i]));
   const double tol = 1e-9 * L + 1e-6 * std::max(depth, 0.0);
   const Vec3 e1 = (std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(n).normalized();
   const Vec3 e2 = n.cross(e1);
@@ -50,11 +53,11 @@ Vec3 polytopeContactPointOf(const std::vector<Vec3>& VA, const std::vector<Vec3>
   // more than the geometry.
   thread_local std::vector<Vec2> qA, qB, FA, FB, clipped, clip_scratch;
   thread_local std::vector<int> hull_idx, hull_scratch;
-  auto slab = [&](const std::vector<Vec3>& V, bool isA, std::vector<Vec2>& q) {
+  auto slab = [&](const std::vector<Vec3>& V, const std::vector<double>& hV, bool isA, std::vector<Vec2>& q) {
     q.clear();
-    for (const auto& x : V) {
-      const double h = n.dot(x);
-      if (isA ? h >= hB - tol : h <= hA + tol) q.emplace_back(e1.dot(x), e2.dot(x));
+    for (size_t i = 0; i < V.size(); ++i) {
+      const double h = hV[i];
+      if (isA ? h >= hB - tol : h <= hA + tol) q.emplace_back(e1.dot(V[i]), e2.dot(V[i]));
     }
   };
   auto hullOf = [&](const std::vector<Vec2>& q, std::vector<Vec2>& hull) {
@@ -63,8 +66,8 @@ Vec3 polytopeContactPointOf(const std::vector<Vec3>& VA, const std::vector<Vec3>
     for (int i : hull_idx) hull.push_back(q[i]);
     if (hull.empty() && !q.empty()) hull.push_back(q[0]);
   };
-  slab(VA, true, qA);
-  slab(VB, false, qB);
+  slab(VA, hVA, true, qA);
+  slab(VB, hVB, false, qB);
   // A feature's hull is one point exactly when its slab holds one point (the hull of two or more
   // keeps two at least), so a vertex against anything needs no hull: the most common contact.
   Vec2 c2;

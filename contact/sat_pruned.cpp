@@ -40,6 +40,11 @@
 // the full search's to the bit unless another facet ties with it within rounding (the margin
 // below excludes every facet more than ~1e-9 of the grain size away in overlap; a tie closer
 // than that needs two facet normals within ~1e-9 rad). Uncertified: the full search, unchanged.
+// Before last step's normal is matched to a facet, the facet itself is tried by its index when
+// the caller keeps one (`facet`: its rank in the search's tie order, handed back with every
+// contact). That skips the face alignment and, for edge contacts, the walk over the support
+// vertices' edges: in the quick polyhedral wheel bed 98.9 % of the cell's queries were answered
+// by the kept index (2026-12-22). On the same terms: certified, or passed over.
 #include <cmath>
 #include <limits>
 #include <vector>

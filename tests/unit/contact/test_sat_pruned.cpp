@@ -141,6 +141,13 @@ void expectBitIdentical(const Answer& a, const Answer& b, const std::string& tag
     EXPECT_EQ(a.c.point_m[k], b.c.point_m[k]) << tag;
   }
 }
+// One step later: B turned by 1e-3 rad and moved by 1e-4 of the grain size (a wheel-bed step
+// turns a grain by ~1e-4 rad or less), so the same facet is usually still the minimum.
+void oneStepLater(scenes::PairCase& pc, std::uint64_t& st) {
+  const Vec3 axis = scenes::randomRotation(st) * Vec3::UnitX();
+  pc.Xb.orientation = (Quat(Eigen::AngleAxisd(1e-3, axis)) * pc.Xb.orientation).normalized();
+  pc.Xb.position_m += 1e-4 * pc.size_m * (scenes::randomRotation(st) * Vec3::UnitX());
+}
 }  // namespace
 
 TEST(PrunedSat, LastStepsFacetCertifiedAfterASmallMotionIsTheSearchsAnswerToTheBit) {
@@ -151,11 +158,7 @@ TEST(PrunedSat, LastStepsFacetCertifiedAfterASmallMotionIsTheSearchsAnswerToTheB
   for (auto pc : scenes::randomPairs(scenes::PairType::PolyPoly, 3000, rc)) {
     const Answer last = reference(pc);
     if (!last.hit || last.c.depth_m < 1e-6 * pc.size_m) continue;
-    // One step later: B turned by 1e-3 rad and moved by 1e-4 of the grain size (a wheel-bed
-    // step turns a grain by ~1e-4 rad or less), so the same facet is usually still the minimum.
-    const Vec3 axis = scenes::randomRotation(st) * Vec3::UnitX();
-    pc.Xb.orientation = (Quat(Eigen::AngleAxisd(1e-3, axis)) * pc.Xb.orientation).normalized();
-    pc.Xb.position_m += 1e-4 * pc.size_m * (scenes::randomRotation(st) * Vec3::UnitX());
+    oneStepLater(pc, st);
     const Answer full = searched(pc, &last.c.normal, false);
     const Answer fast = searched(pc, &last.c.normal, true, &certified);
     expectBitIdentical(fast, full, pc.tag);
@@ -254,9 +257,7 @@ TEST(PrunedSat, LastStepsFacetByIndexAfterASmallMotionIsTakenAndIsTheSearchsAnsw
     int facet = 0;
     const Answer last = hinted(pc, facet);
     if (!last.hit || last.c.depth_m < 1e-6 * pc.size_m) continue;
-    const Vec3 axis = scenes::randomRotation(st) * Vec3::UnitX();
-    pc.Xb.orientation = (Quat(Eigen::AngleAxisd(1e-3, axis)) * pc.Xb.orientation).normalized();
-    pc.Xb.position_m += 1e-4 * pc.size_m * (scenes::randomRotation(st) * Vec3::UnitX());
+    oneStepLater(pc, st);
     const Answer full = searched(pc, nullptr, false);
     const Answer fast = hinted(pc, facet, &certified);  // no normal given: the hint alone
     expectBitIdentical(fast, full, pc.tag);

@@ -1,8 +1,8 @@
 # interlock verdict studies/configs/verdict_candidate.yaml — the shape question at the candidate
 # study scale (wheel_candidate.yaml; not shown converged: run converge_candidate.yaml beside it).
 # Matched beds of the four columns, 8 realisations (bed seeds 1..8) each, the full slip sweep.
-# Projected cost (docs/shape_question.md): ~110 core-h, ~50 of them the polyhedra (re-projected
-# 2026-12-22 from the polyhedra's measured cost; ~330 and 270 before). Meant for a farm:
+# Projected cost (docs/shape_question.md): ~90 core-h, ~50 of them the polyhedra (re-projected
+# 2026-12-22 from that day's measured costs; ~330 and 270 before). Meant for a farm:
 # `mpirun -n 128 interlock verdict studies/configs/verdict_candidate.yaml` (64 nodes of 2 cores:
 # ~1.5 h, bounded by one polyhedral bed plus one polyhedral case); finished cases are kept,
 # a killed run resumes, `--report` analyses what has finished.

@@ -13,6 +13,10 @@ struct ConvexBody {
   Vec3 p;  ///< body origin in world [m]
   ConvexBody(const ShapeRef& s, const Pose& X)
       : kind(s.kind), shape(s.ptr), R(X.orientation.toRotationMatrix()), p(X.position_m) {}
+  /// With the rotation matrix known (R_known: X.orientation.toRotationMatrix() to the bit), or
+  /// found from X when null.
+  ConvexBody(const ShapeRef& s, const Pose& X, const Mat3* R_known)
+      : kind(s.kind), shape(s.ptr), R(R_known ? *R_known : X.orientation.toRotationMatrix()), p(X.position_m) {}
   /// Support point in world coordinates, relative to `origin`.
   Vec3 support(const Vec3& d_W, const Vec3& origin) const {
     const Vec3 d_B = R.transpose() * d_W;
@@ -66,6 +70,11 @@ Vec3 polytopeContactPoint(const ConvexBody& A, const ConvexBody& B, const Vec3& 
 /// L is A's size for the tolerances. Returns origin + the point.
 Vec3 polytopeContactPointOf(const std::vector<Vec3>& VA, const std::vector<Vec3>& VB, const Vec3& n, double depth,
                             double L, const Vec3& origin);
+/// The same with each vertex's height along n already found: hVA[i] must be n.dot(VA[i]) and
+/// hVB[i] n.dot(VB[i]), to the bit (the SAT cell has them from certifying its facet, and the
+/// point is then the one the overload above returns).
+Vec3 polytopeContactPointOf(const std::vector<Vec3>& VA, const double* hVA, const std::vector<Vec3>& VB,
+                            const double* hVB, const Vec3& n, double depth, double L, const Vec3& origin);
 
 /// The warm start's exact early out: last step's direction `warm` (A -> B, any length; null or
 /// zero: none) proves the pair separated when the projections along it do not overlap. Then

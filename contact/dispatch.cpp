@@ -132,7 +132,7 @@ Status sphereTriangle(const ShapeRef& a, const Pose& Xa, const ShapeRef& b, cons
 Status polyPoly(const ShapeRef& a, const Pose& Xa, const ShapeRef& b, const Pose& Xb,
                 const NarrowphaseOptions& opt, Manifold& out) {
   if (!opt.analytic) return generic(a, Xa, b, Xb, opt, out);
-  const detail::ConvexBody A(a, Xa), B(b, Xb);
+  const detail::ConvexBody A(a, Xa, opt.rot_a), B(b, Xb, opt.rot_b);
   const bool held = opt.sat_coherent && opt.sat_facet && *opt.sat_facet > 0;
   if (!held && detail::warmDirSeparates(A, B, opt.warm_dir, opt.warm_gap)) {
     if (opt.sat_facet) *opt.sat_facet = 0;

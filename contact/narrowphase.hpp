@@ -111,6 +111,11 @@ struct NarrowphaseOptions {
   /// Out (polyhedron pairs): when warm_dir proved the pair separated, the gap along it [m] (the
   /// caller may skip the pair while the bodies' motion stays below it); else left as it is.
   double* warm_gap = nullptr;
+  /// In (polyhedron pairs): A's and B's rotation matrices when the caller has them, each exactly
+  /// its pose's orientation.toRotationMatrix() (the pair loop finds them once per grain a step,
+  /// where each pair found both anew). Null: found from the poses. The same answer either way.
+  const Mat3* rot_a = nullptr;
+  const Mat3* rot_b = nullptr;
 };
 
 /// Outcome of one query. Anything but Ok is a backend failure; callers count and report it.

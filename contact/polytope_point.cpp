@@ -38,13 +38,20 @@ Vec3 polytopeContactPoint(const ConvexBody& A, const ConvexBody& B, const Vec3& 
 
 Vec3 polytopeContactPointOf(const std::vector<Vec3>& VA, const std::vector<Vec3>& VB, const Vec3& n, double depth,
                             double L, const Vec3& origin) {
-  using geom2::Vec2;
-  // Each vertex's height along n, found once: the slab below selects by the same values.
+  // Each vertex's height along n, found once: the slab selects by the same values.
   thread_local std::vector<double> hVA, hVB;
   hVA.resize(VA.size()), hVB.resize(VB.size());
+  for (size_t i = 0; i < VA.size(); ++i) hVA[i] = n.dot(VA[i]);
+  for (size_t i = 0; i < VB.size(); ++i) hVB[i] = n.dot(VB[i]);
+  return polytopeContactPointOf(VA, hVA.data(), VB, hVB.data(), n, depth, L, origin);
+}
+
+Vec3 polytopeContactPointOf(const std::vector<Vec3>& VA, const double* hVA, const std::vector<Vec3>& VB,
+                            const double* hVB, const Vec3& n, double depth, double L, const Vec3& origin) {
+  using geom2::Vec2;
   double hA = -1e300, hB = 1e300;
-  for (size_t i = 0; i < VA.size(); ++i) hA = std::max(hA, hVA[i] = n.dot(VA[i]));
-  for (size_t i = 0; i < VB.size(); ++i) hB = std::min(hB, hVB[i] = n.dot(VB[i]));
+  for (size_t i = 0; i < VA.size(); ++i) hA = std::max(hA, hVA[i]);
+  for (size_t i = 0; i < VB.size(); ++i) hB = std::min(hB, hVB[i]);
   const double tol = 1e-9 * L + 1e-6 * std::max(depth, 0.0);
   const Vec3 e1 = (std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(n).normalized();
   const Vec3 e2 = n.cross(e1);
@@ -53,7 +60,7 @@ Vec3 polytopeContactPointOf(const std::vector<Vec3>& VA, const std::vector<Vec3>
   // more than the geometry.
   thread_local std::vector<Vec2> qA, qB, FA, FB, clipped, clip_scratch;
   thread_local std::vector<int> hull_idx, hull_scratch;
-  auto slab = [&](const std::vector<Vec3>& V, const std::vector<double>& hV, bool isA, std::vector<Vec2>& q) {
+  auto slab = [&](const std::vector<Vec3>& V, const double* hV, bool isA, std::vector<Vec2>& q) {
     q.clear();
     for (size_t i = 0; i < V.size(); ++i) {
       const double h = hV[i];

@@ -195,9 +195,36 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
   const long nfa_c = static_cast<long>(nA.size()), nfb_c = static_cast<long>(SB.faceNormals().size());
   const long neb_c = static_cast<long>(eB.size());
   thread_local std::vector<Vec3> base;
+  // Every vertex's height along the facet's axis n: hgtA[i] = n.dot(vA[i]), hgtB[i] = n.dot(vB[i]).
+  // Found once per facet tried, for its overlap, its certificate and (certified) its contact
+  // point, which each found them anew before (60 dot products a face contact, now 24). The
+  // extremes below are argminDot's to the index: argminDot(v, -n) compares (-n).dot(v[i]),
+  // which is -(n.dot(v[i])) exactly (negation commutes with IEEE products and sums; only the
+  // sign of a zero can differ, which no comparison sees).
+  thread_local std::vector<double> hgtA, hgtB;
+  hgtA.resize(vA.size()), hgtB.resize(vB.size());
+  auto heights = [&](const Vec3& n) {
+    for (size_t i = 0; i < vA.size(); ++i) hgtA[i] = n.dot(vA[i]);
+    for (size_t i = 0; i < vB.size(); ++i) hgtB[i] = n.dot(vB[i]);
+  };
+  auto least = [](const std::vector<double>& h) {  // argminDot(v, n)
+    int k = 0;
+    double m = h[0];
+    for (int i = 1; i < static_cast<int>(h.size()); ++i)
+      if (h[i] < m) m = h[i], k = i;
+    return k;
+  };
+  auto greatest = [](const std::vector<double>& h) {  // argminDot(v, -n)
+    int k = 0;
+    double m = -h[0];
+    for (int i = 1; i < static_cast<int>(h.size()); ++i)
+      if (-h[i] < m) m = -h[i], k = i;
+    return k;
+  };
+  // With heights(n) found for this n.
   auto certify = [&](const Vec3& n, double ov, long rank) {
     if (!(ov > tol)) return false;  // touching or separated: the full search decides
-    const Vec3 z = vA[argminDot(vA, n)] - vB[argminDot(vB, -n)];  // M's extreme along -n
+    const Vec3 z = vA[least(hgtA)] - vB[greatest(hgtB)];  // M's extreme along -n
     if (!pyramidHoldsBall(base.data(), static_cast<int>(base.size()), z, n, ov, tol)) return false;
     U = ov, best = n, best_rank = rank;
     return true;
@@ -206,8 +233,9 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
   // the depth from above (so ov <= tol means no contact to certify).
   auto tryFaceA = [&](int fa, double& ov) {
     const Vec3& n = nA[fa];
-    const int kb = argminDot(vB, n);  // the minimum is minDot's to the bit: the same dots
-    ov = dA[fa] - n.dot(vB[kb]);
+    heights(n);
+    const int kb = least(hgtB);  // the minimum is minDot's to the bit: the same dots
+    ov = dA[fa] - hgtB[kb];
     const Vec3 b = vB[kb];
     base.clear();
     for (int k = SA.faceStart()[fa]; k < SA.faceStart()[fa + 1]; ++k) base.push_back(vA[SA.faceIndex()[k]] - b);
@@ -218,12 +246,14 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
     Vec3 nb;
     double db;
     placeFaceB(fb, nb, db);
-    const int ka = argminDot(vA, nb);
-    ov = db - nb.dot(vA[ka]);
+    const Vec3 n = -nb;
+    heights(n);
+    const int ka = greatest(hgtA);  // argminDot(vA, nb): nb.dot(vA[i]) is -hgtA[i]
+    ov = db + hgtA[ka];             // db - nb.dot(vA[ka])
     const Vec3 a = vA[ka];
     base.clear();
     for (int k = SB.faceStart()[fb]; k < SB.faceStart()[fb + 1]; ++k) base.push_back(a - vB[SB.faceIndex()[k]]);
-    return certify(-nb, ov, nfa_c + fb);
+    return certify(n, ov, nfa_c + fb);
   };
   // A's edge ea and B's edge eb, given their facet axis n and overlap ov: base = the
   // parallelogram of their differences, in cyclic order.
@@ -233,6 +263,7 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
     const Vec3 &a0 = vA[EA[ea][0]], &a1 = vA[EA[ea][1]], &b0 = vB[EB[eb][0]], &b1 = vB[EB[eb][1]];
     base.clear();
     base.push_back(a0 - b0), base.push_back(a1 - b0), base.push_back(a1 - b1), base.push_back(a0 - b1);
+    heights(n);
     return certify(n, ov, nfa_c + nfb_c + static_cast<long>(ea) * neb_c + eb);
   };
 
@@ -325,7 +356,8 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
     // return this same facet: either way this point.
     ++narrowphaseCounters().sat_coherent;
     if (by_hint) ++narrowphaseCounters().sat_hinted;
-    return report(polytopeContactPointOf(vA, vB, best, U, LA, Vec3::Zero()));
+    // The certificate's heights are best's: the last certify found them, and succeeded.
+    return report(polytopeContactPointOf(vA, hgtA.data(), vB, hgtB.data(), best, U, LA, Vec3::Zero()));
   }
 
   nB.resize(SB.faceNormals().size());

@@ -263,6 +263,11 @@ struct World::Impl {
   // tri-spheres), placed once per force evaluation with the pair table's own expression
   // (Pose::toWorld of the body-frame centre): a tri-sphere pair used to place all six per pair.
   std::vector<Vec3> sub_x;
+  // A polyhedron's rotation matrix (body -> world), from its quaternion once per force evaluation
+  // (empty in worlds without polyhedra): each polyhedron pair built both of its grains' matrices,
+  // ~5,300 pairs a step for 2,176 grains in the quick wheel bed. 72 B a grain. The same
+  // expression as the pair cell's own (Quat::toRotationMatrix), so the same bits.
+  std::vector<Mat3> rot;
   int nmat = 0;
   std::vector<std::pair<Vec3, Vec3>> mesh_aabb;  // mesh frame
   const laws::PairParams& params(int a, int b) const { return pp[a * nmat + b]; }
@@ -654,6 +659,8 @@ void World::fillHot(int i) {
     Vec3* sub = &impl_->sub_x[3 * static_cast<size_t>(i)];
     for (int k = 0; k < 3; ++k) sub[k] = X.toWorld(T.subCentre(k));
     h.finite = finite3(sub[0]) && finite3(sub[1]) && finite3(sub[2]);
+  } else if (h.kind == ShapeKind::Polyhedron && !impl_->rot.empty()) {
+    impl_->rot[i] = s_.q[i].toRotationMatrix();
   }
 }
 
@@ -662,9 +669,13 @@ void World::computeForces() {
   const int n = static_cast<int>(s_.size());
   const double dt = dt_;
   I.hot.resize(n);
-  bool any_tri = false;
-  for (const auto& r : refs_) any_tri = any_tri || r.kind == ShapeKind::TriSphere;
+  bool any_tri = false, any_poly = false;
+  for (const auto& r : refs_) {
+    any_tri = any_tri || r.kind == ShapeKind::TriSphere;
+    any_poly = any_poly || r.kind == ShapeKind::Polyhedron;
+  }
   I.sub_x.resize(any_tri ? 3 * static_cast<size_t>(n) : 0);
+  I.rot.resize(any_poly ? static_cast<size_t>(n) : 0);
 #pragma omp parallel for schedule(static) num_threads(cfg_.threads)
   for (int i = 0; i < n; ++i) fillHot(i);
   auto kin = [&](int i) {
@@ -781,7 +792,10 @@ void World::computeForces() {
       NarrowphaseOptions opt = cfg_.narrowphase;
       opt.warm_dir = I.warm.empty() ? nullptr : &I.warm[k];
       double gap = 0;
-      if (poly_poly) opt.warm_gap = &gap, opt.sat_facet = I.facet.empty() ? nullptr : &I.facet[k];
+      if (poly_poly) {
+        opt.warm_gap = &gap, opt.sat_facet = I.facet.empty() ? nullptr : &I.facet[k];
+        opt.rot_a = &I.rot[p.i], opt.rot_b = &I.rot[p.j];
+      }
       st = collide(refs_[s_.shape[p.i]], poseOf(s_, p.i), refs_[s_.shape[p.j]], poseOf(s_, p.j), opt, m);
       // Margin 1e-9 of the grains' size: the early out's own rounding is ~1e-16 of it.
       if (poly_poly)
@@ -1256,7 +1270,7 @@ std::vector<std::pair<std::string, std::size_t>> World::memoryUse() const {
   for (const auto& c : I.wall_chunk) walls += held(c);
   for (const auto& c : I.wall_next) walls += held(c);
   return {{"particles", particles},
-          {"pair_loop_copy", held(I.hot) + held(I.sub_x)},
+          {"pair_loop_copy", held(I.hot) + held(I.sub_x) + held(I.rot)},
           {"pairs", pairs},
           {"wall_contacts", walls},
           {"other", held(I.x_at_build) + held(I.travel) + held(I.x_end) + held(I.q_end) + held(I.plane_gap)}};

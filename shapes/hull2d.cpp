@@ -15,9 +15,22 @@ double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
 void convexHull(const std::vector<Vec2>& q, double tol, std::vector<int>& h, std::vector<int>& order) {
   order.resize(q.size());
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return q[a].x() < q[b].x() || (q[a].x() == q[b].x() && q[a].y() < q[b].y());
-  });
+  auto less = [&](int a, int b) { return q[a].x() < q[b].x() || (q[a].x() == q[b].x() && q[a].y() < q[b].y()); };
+  if (order.size() <= 16) {
+    // A contact feature's few points (a face: 3-6) in the pair loop: a plain insertion sort.
+    // std::sort does exactly this below 17 elements (libstdc++'s threshold) after a call that
+    // returns at once; here without those calls and their memmove (with them, about 4 % of a
+    // polyhedral wheel step's samples, perf 2026-12-24). Both are stable insertion sorts, so
+    // the order is std::sort's, ties included.
+    for (size_t i = 1; i < order.size(); ++i) {
+      const int v = order[i];
+      size_t j = i;
+      for (; j > 0 && less(v, order[j - 1]); --j) order[j] = order[j - 1];
+      order[j] = v;
+    }
+  } else {
+    std::sort(order.begin(), order.end(), less);
+  }
   if (order.size() < 3) {
     h = order;
     return;

@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 
+#include "shapes/hull2d.hpp"
 #include "shapes/polyhedron.hpp"
 #include "shapes/util/rng.hpp"
 
@@ -226,4 +228,52 @@ TEST(AngularGrain, ElongationAndFlatnessShapeThePrincipalExtents) {
   EXPECT_LT(ext[0] / ext[2], 0.45);
   EXPECT_GT(ext[1] / ext[2], 0.3);
   EXPECT_LT(ext[1] / ext[2], 0.75);
+}
+
+// The planar hull orders its points by (x, y) before the monotone chain. A contact feature's few
+// points are sorted by a hand insertion sort (shapes/hull2d.cpp), which must give std::sort's
+// order to the index, ties included, or a polyhedron contact point could move by a rounding
+// between builds. Points on a coarse grid make ties and duplicates common.
+TEST(Hull2d, SmallSetsGiveTheIndicesOfAStableSortAndLargeSetsTheSameHull) {
+  using geom2::Vec2;
+  auto reference = [](const std::vector<Vec2>& q, double tol) {
+    std::vector<int> order(q.size());
+    for (size_t i = 0; i < q.size(); ++i) order[i] = static_cast<int>(i);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      return q[a].x() < q[b].x() || (q[a].x() == q[b].x() && q[a].y() < q[b].y());
+    });
+    if (order.size() < 3) return order;
+    auto cross = [](const Vec2& o, const Vec2& a, const Vec2& b) {
+      return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+    };
+    std::vector<int> h(2 * order.size());
+    int k = 0;
+    for (int i : order) {
+      while (k >= 2 && cross(q[h[k - 2]], q[h[k - 1]], q[i]) <= tol) --k;
+      h[k++] = i;
+    }
+    for (int j = static_cast<int>(order.size()) - 2, t = k + 1; j >= 0; --j) {
+      while (k >= t && cross(q[h[k - 2]], q[h[k - 1]], q[order[j]]) <= tol) --k;
+      h[k++] = order[j];
+    }
+    h.resize(std::max(0, k - 1));
+    return h;
+  };
+  Rng rng(7);
+  int small_sets = 0;  // of 3 or more points: on 16 grid nodes, nearly all hold ties in x
+  for (int trial = 0; trial < 4000; ++trial) {
+    const int n = 1 + trial % 40;
+    std::vector<Vec2> q;
+    for (int i = 0; i < n; ++i) q.emplace_back(std::floor(rng.uniform(0, 4)), std::floor(rng.uniform(0, 4)));
+    const std::vector<int> got = geom2::convexHull(q, 1e-12), want = reference(q, 1e-12);
+    if (n <= 16) {
+      EXPECT_EQ(got, want) << "n " << n << " trial " << trial;
+      small_sets += n >= 3;
+    } else {
+      // std::sort is not stable above 16 points: duplicates may trade indices, never places.
+      ASSERT_EQ(got.size(), want.size()) << "n " << n;
+      for (size_t k = 0; k < got.size(); ++k) EXPECT_EQ(q[got[k]], q[want[k]]) << "n " << n << " vertex " << k;
+    }
+  }
+  EXPECT_GT(small_sets, 1000);
 }

@@ -139,10 +139,11 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
     c.point_m = A.p + A.R * p_A;
     return Status::Ok;
   };
-  Vec3 d0 = t.normalized();  // A -> B: the centre line, or last step's direction when given
+  // A -> B: the centre line, or last step's direction when given. Found after the hinted facet
+  // is tried (below), which does not need it: two normalisations a pair, for nothing in the
+  // 98.9 % of queries the hint answers.
+  Vec3 d0;
   const bool guessed = guess_W && guess_W->squaredNorm() > 0;
-  if (guessed) d0 = (RA_T * *guess_W).normalized();
-  if (!d0.allFinite()) d0 = Vec3::UnitZ();
   auto argminDot = [](const std::vector<Vec3>& v, const Vec3& n) {
     int k = 0;
     double m = n.dot(v[0]);
@@ -350,6 +351,10 @@ Status satPolyhedra(const ConvexBody& A, const ConvexBody& B, Contact& c, bool& 
     return certifyEdgePair(ba, bb, n, ove);
   };
   const bool by_hint = coherent && hint > 0 && hintedFacet();
+  if (!by_hint) {
+    d0 = guessed ? Vec3((RA_T * *guess_W).normalized()) : Vec3(t.normalized());
+    if (!d0.allFinite()) d0 = Vec3::UnitZ();
+  }
   if (by_hint || (coherent && guessed && coherentFacet())) {
     // Overlap is certified (the ball of radius U > tol about the origin lies in A - B), so the
     // full search's point-in-both certificate would hold or its every-edge-pair fallback would

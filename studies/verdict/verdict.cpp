@@ -146,9 +146,11 @@ VerdictResult analyseVerdict(const VerdictConfig& c, const std::vector<std::stri
     pr.a = a, pr.b = b;
     for (const auto& pa : column(a).points)
       for (const auto& pb : column(b).points)
-        if (pa.slip == pb.slip)
+        if (pa.slip == pb.slip) {
           pr.points.push_back({pa.slip, stats::differenceOf(pa.dp, pb.dp, c.level),
                                stats::differenceOf(pa.sinkage, pb.sinkage, c.level)});
+          pr.points.back().between = pa.dp.between && pb.dp.between;
+        }
     std::vector<PairPoint*> low;
     std::vector<double> low_p;
     for (auto& q : pr.points)
@@ -167,13 +169,14 @@ std::string verdictSentence(const PairResult& p, double low_slip_max, double lev
     if (lowSlip(q.slip, low_slip_max)) low.push_back(&q);
   const std::string lv = num(100 * level, "%.0f") + " %";
   if (low.empty()) return p.a + " vs " + p.b + ": no slip <= " + num(low_slip_max) + " finished in both.";
-  std::vector<std::string> up, down, unresolved;
+  std::vector<std::string> up, down, unresolved, single;
   std::string detail;
   const double alpha = 1 - level;
   for (const auto* q : low) {
     const auto& d = q->dp;
     const std::string at = "i = " + num(q->slip, "%g");
-    const bool resolved = q->dp_p_holm >= 0 && q->dp_p_holm < alpha;
+    const bool resolved = q->between && q->dp_p_holm >= 0 && q->dp_p_holm < alpha;
+    if (!q->between) single.push_back(at);
     (resolved && d.d > 0 ? up : resolved && d.d < 0 ? down : unresolved).push_back(at);
     detail += std::string(detail.empty() ? "" : "; ") + at + ": " + signedNum(d.d) + " N [" + signedNum(d.lo) + ", " +
               signedNum(d.hi) + "], Holm p " + num(q->dp_p_holm, "%.3f");
@@ -201,7 +204,11 @@ std::string verdictSentence(const PairResult& p, double low_slip_max, double lev
   const std::string family =
       low.size() > 1 ? "Holm-adjusted p over the " + std::to_string(low.size()) + " slips < " + num(alpha, "%g")
                      : "p < " + num(alpha, "%g");
-  return s + " (resolved: " + family + "; " + lv + " intervals per slip: " + detail + ").";
+  s += " (resolved: " + family + "; " + lv + " intervals per slip: " + detail + ").";
+  if (!single.empty())
+    s += " At " + list(single) + " a column has a single realisation: its window SE misses the bed-to-bed "
+         "scatter, so no difference there is called resolved.";
+  return s;
 }
 
 namespace {

@@ -81,6 +81,11 @@ struct PairPoint {
   /// The DP p-value Holm-adjusted over the pair's slips <= low_slip_max (the family the sentence
   /// speaks of); -1 above it.
   double dp_p_holm = -1;
+  /// Both columns' variances were measured between realisations (2 or more each). A column of
+  /// one realisation has only its run's window SE, which misses the bed-to-bed scatter (at the
+  /// quick scale one tri-sphere run's window SE was 1.2-2.2 N where beds scattered by 2.5-13.6 N):
+  /// its difference is reported, never called resolved.
+  bool between = true;
 };
 struct PairResult {
   std::string a, b;
@@ -99,7 +104,9 @@ VerdictResult analyseVerdict(const VerdictConfig& c, const std::vector<std::stri
 /// The plain sentence on a pair's differences at slips <= low_slip_max: a slip's DP difference
 /// counts as resolved when its Holm-adjusted p (dp_p_holm) is below 1 - level, so that the chance
 /// of the sentence naming any difference where there is none stays <= 1 - level however many
-/// low slips it speaks of; the intervals it quotes are each slip's own.
+/// low slips it speaks of; the intervals it quotes are each slip's own. A slip where a column has
+/// a single realisation (PairPoint::between false) is never counted as resolved, and the
+/// sentence says so.
 std::string verdictSentence(const PairResult& p, double low_slip_max, double level);
 
 int runVerdict(VerdictConfig c, int jobs_override, int threads_override);

@@ -305,3 +305,23 @@ TEST(Verdict, APlantedGainAtOneLowSlipIsStillNamedAfterTheAdjustment) {
     }
   }
 }
+
+// One realisation per column: each has only its run's window SE (0.5 N here), which misses the
+// bed-to-bed scatter. A planted 8 N gain is 11 of those SEs, yet the sentence may not call it
+// resolved: it reports the interval and says why.
+TEST(Verdict, ASingleRealisationPerColumnIsNeverCalledResolved) {
+  auto res = column("angular", 8, {0.0});
+  for (auto& v : column("round", 0, {0.0})) res.push_back(v);
+  VerdictConfig c = twoColumns();
+  for (auto& col : c.columns) col.realisations = 1;
+  const auto R = analyseVerdict(c, {"angular", "round"}, res);
+  const auto& P = R.pairs[0];
+  ASSERT_FALSE(P.points.empty());
+  for (const auto& q : P.points) {
+    EXPECT_FALSE(q.between);
+    EXPECT_LT(q.dp.p, 1e-3) << "the window SEs alone would call it resolved";
+  }
+  EXPECT_EQ(P.sentence.find("raises DP"), std::string::npos) << P.sentence;
+  EXPECT_NE(P.sentence.find("no difference is resolved"), std::string::npos) << P.sentence;
+  EXPECT_NE(P.sentence.find("single realisation"), std::string::npos) << P.sentence;
+}

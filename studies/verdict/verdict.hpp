@@ -82,9 +82,9 @@ struct PairPoint {
   /// speaks of); -1 above it.
   double dp_p_holm = -1;
   /// Both columns' variances were measured between realisations (2 or more each). A column of
-  /// one realisation has only its run's window SE, which misses the bed-to-bed scatter (at the
-  /// quick scale one tri-sphere run's window SE was 1.2-2.2 N where beds scattered by 2.5-13.6 N):
-  /// its difference is reported, never called resolved.
+  /// one realisation has only its run's window SE, which misses the bed-to-bed scatter (one
+  /// quick-scale tri-sphere run's DP scattered between beds by an sd of 2.5-13.6 N,
+  /// docs/shape_question.md): its difference is reported, never called resolved.
   bool between = true;
 };
 struct PairResult {

@@ -1,10 +1,11 @@
 # interlock verdict studies/configs/verdict_candidate.yaml — the shape question at the candidate
 # study scale (wheel_candidate.yaml; not shown converged: run converge_candidate.yaml beside it).
 # Matched beds of the four columns, 8 realisations (bed seeds 1..8) each, the full slip sweep.
-# Projected cost (docs/shape_question.md): ~90 core-h, ~50 of them the polyhedra (re-projected
-# 2026-12-22 from that day's measured costs; ~330 and 270 before). Meant for a farm:
+# Projected cost (docs/shape_question.md): ~94 core-h, ~52 of them the polyhedra (re-projected
+# 2026-12-24 from one measured tri-sphere and one polyhedral bed and case at this scale,
+# verdict_candidate_probe.yaml; ~90 and ~330 before). Meant for a farm:
 # `mpirun -n 128 interlock verdict studies/configs/verdict_candidate.yaml` (64 nodes of 2 cores:
-# ~1.5 h, bounded by one polyhedral bed plus one polyhedral case); finished cases are kept,
+# ~1.8 h, bounded by one polyhedral bed plus one polyhedral case); finished cases are kept,
 # a killed run resumes, `--report` analyses what has finished.
 base: wheel_candidate.yaml
 slips: [0, 0.1, 0.3, 0.5, 0.7, 0.9]

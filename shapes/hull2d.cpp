@@ -19,9 +19,9 @@ void convexHull(const std::vector<Vec2>& q, double tol, std::vector<int>& h, std
   if (order.size() <= 16) {
     // A contact feature's few points (a face: 3-6) in the pair loop: a plain insertion sort.
     // std::sort does exactly this below 17 elements (libstdc++'s threshold) after a call that
-    // returns at once; here without those calls and their memmove (with them, about 4 % of a
-    // polyhedral wheel step's samples, perf 2026-12-24). Both are stable insertion sorts, so
-    // the order is std::sort's, ties included.
+    // returns at once; here without those calls and their memmove (the sort and its entry call
+    // were 3.4 % of a polyhedral wheel step's samples, perf 2026-12-24). Both are stable
+    // insertion sorts, so the order is std::sort's, ties included.
     for (size_t i = 1; i < order.size(); ++i) {
       const int v = order[i];
       size_t j = i;

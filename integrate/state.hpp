@@ -33,8 +33,13 @@ struct ParticleState {
   Vec3 omega(size_t i) const {
     const Vec3& J = inv_inertia[i];
     if (J.x() == J.y() && J.y() == J.z()) return L[i] * J.x();  // isotropic: no rotation needed
-    const Mat3 R = q[i].toRotationMatrix();
-    return R * inv_inertia[i].cwiseProduct(R.transpose() * L[i]);
+    return omega(i, q[i].toRotationMatrix());
+  }
+  /// The same with R = q[i].toRotationMatrix() already found (the pair loop keeps it per polyhedron).
+  Vec3 omega(size_t i, const Mat3& R) const {
+    const Vec3& J = inv_inertia[i];
+    if (J.x() == J.y() && J.y() == J.z()) return L[i] * J.x();
+    return R * J.cwiseProduct(R.transpose() * L[i]);
   }
 };
 

@@ -640,7 +640,6 @@ void World::fillHot(int i) {
   Hot& h = impl_->hot[i];
   h.x = s_.x[i];
   h.v = s_.v[i];
-  h.w = s_.omega(i);
   h.m = s_.mass[i];
   h.I = s_.inertia_mean[i];
   h.hertz_r = s_.hertz_r[i];
@@ -661,7 +660,10 @@ void World::fillHot(int i) {
     h.finite = finite3(sub[0]) && finite3(sub[1]) && finite3(sub[2]);
   } else if (h.kind == ShapeKind::Polyhedron && !impl_->rot.empty()) {
     impl_->rot[i] = s_.q[i].toRotationMatrix();
+    h.w = s_.omega(i, impl_->rot[i]);  // the matrix omega(i) would build again
+    return;
   }
+  h.w = s_.omega(i);
 }
 
 void World::computeForces() {
